@@ -1,0 +1,76 @@
+"""The guideway: a sequence of Bernoulli-Euler spans between a rigid approach and departure."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _validate as check
+
+LAYOUTS = ("continuous", "simply_supported")
+
+
+@dataclass(frozen=True)
+class Guideway:
+    """A multi-span guideway.
+
+    Parameters
+    ----------
+    spans : sequence of float
+        Span lengths ``L`` (m), numbered from 1 in the direction of travel.
+    EI : float or sequence of float
+        Bending stiffness (N m^2), one value for all spans or one per span.
+    EA : float or sequence of float
+        Axial stiffness (N), scalar or per span.
+    mass_per_length : float or sequence of float
+        Mass per unit length ``A_p`` (kg/m), scalar or per span.
+    layout : {"continuous", "simply_supported"}
+        ``continuous``: one beam over ``n + 1`` supports, axially pinned at ``S = 0`` and on
+        rollers elsewhere. ``simply_supported``: a chain of independent spans, each pinned at
+        its start and on an axially free roller at its end.
+    damping_ratio : float
+        Rayleigh damping ratio in ``[0, 1)`` (default 0, as in the paper), matched at the
+        lowest bending frequency ``f1`` and at ``4 f1`` (the second mode of a simply supported
+        span). The dissipated energy is booked in the energy balance.
+
+    Scalars are stored expanded to tuples with one entry per span.
+    """
+
+    spans: tuple[float, ...]
+    EI: tuple[float, ...] | float = 1.0e9
+    EA: tuple[float, ...] | float = 5.0e9
+    mass_per_length: tuple[float, ...] | float = 1250.0
+    layout: str = "continuous"
+    damping_ratio: float = 0.0
+    n_spans: int = field(init=False, repr=False)
+
+    def __post_init__(self):
+        spans = self.spans
+        if isinstance(spans, (str, bytes)) or np.ndim(spans) == 0:
+            spans = [spans] if not isinstance(spans, (str, bytes)) else spans
+            if isinstance(spans, (str, bytes)):
+                raise ValueError(f"spans = {self.spans!r}: expected a list of span lengths (m)")
+        spans = list(spans)
+        if not spans:
+            raise ValueError("spans = []: the guideway needs at least one span")
+        n = len(spans)
+        set_ = object.__setattr__
+        set_(self, "spans", tuple(check.real(f"spans[{i}]", s, low=0.0, low_open=True)
+                                  for i, s in enumerate(spans)))
+        set_(self, "n_spans", n)
+        for name in ("EI", "EA", "mass_per_length"):
+            set_(self, name, check.per_span(name, getattr(self, name), n, low=0.0, low_open=True))
+        set_(self, "layout", check.choice("layout", self.layout, LAYOUTS))
+        set_(self, "damping_ratio", check.real("damping_ratio", self.damping_ratio,
+                                               low=0.0, high=1.0, high_open=True))
+
+    @property
+    def length(self) -> float:
+        """Total length ``L_total`` of the spans (m)."""
+        return float(sum(self.spans))
+
+    @property
+    def support_positions(self) -> np.ndarray:
+        """Positions of the ``n_spans + 1`` supports along ``S`` (m), shape ``(n_spans + 1,)``."""
+        return np.concatenate(([0.0], np.cumsum(self.spans)))
