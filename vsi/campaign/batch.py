@@ -1,0 +1,127 @@
+"""Running one batch of cases: each case is one ``vsi.simulate`` call whose outcome, failed or
+not, becomes a row of data; an exception inside a case is caught and recorded as status
+``error`` so that the rest of the batch still runs."""
+
+from __future__ import annotations
+
+import math
+import time
+import traceback
+
+import numpy as np
+import pandas as pd
+
+from .cases import PARAMETER_COLUMNS, build_inputs
+
+# Summary keys copied into cases.parquet, in this order, after the parameters and case_id.
+RESULT_COLUMNS = ("status", "message", "exit_speed", "velocity_ratio_exit", "velocity_drop_pct",
+                  "energy_to_structure", "energy_fraction", "impact_energy_loss",
+                  "max_deflection", "daf", "max_contact_force_ratio", "min_contact_force_ratio",
+                  "contact_lost", "energy_residual", "wall_time_s")
+EXTRA_COLUMNS = ("entry_kinetic_energy", "min_speed", "max_speed", "traverse_time", "drive_work",
+                 "static_max_deflection", "f1_hz", "speed_parameter", "contact_lost_at",
+                 "n_steps")
+SPAN_COLUMNS = ("case_id", "span", "speed_at_span_end", "cumulative_velocity_drop_pct",
+                "energy_to_structure_cumulative", "max_deflection_in_span")
+FLOAT_RESULTS = tuple(c for c in (*RESULT_COLUMNS, *EXTRA_COLUMNS)
+                      if c not in ("status", "message", "contact_lost", "n_steps"))
+
+
+def downsample(history: pd.DataFrame, points_per_span: int) -> pd.DataFrame:
+    """At most ``points_per_span`` rows of every span, evenly spaced in step index; the first
+    and last row of each span are kept."""
+    if history.empty:
+        return history
+    keep = []
+    spans = history["span"].to_numpy()
+    start = 0
+    for stop in [*np.flatnonzero(np.diff(spans) != 0) + 1, len(spans)]:
+        n = stop - start
+        idx = np.unique(np.linspace(start, stop - 1, min(n, points_per_span)).round()
+                        .astype(np.int64))
+        keep.append(idx)
+        start = stop
+    return history.iloc[np.concatenate(keep)].reset_index(drop=True)
+
+
+def _number(x):
+    if x is None:
+        return math.nan
+    if isinstance(x, (bool, np.bool_)):
+        return float(x)
+    return float(x)
+
+
+def run_case(case: dict, solver: dict, points_per_span: int):
+    """``(row, spans, history)`` of one case; never raises for a failing simulation."""
+    import vsi
+
+    row = {k: case[k] for k in (*PARAMETER_COLUMNS, "case_id")}
+    start = time.perf_counter()
+    try:
+        guideway, vehicle = build_inputs(case)
+        result = vsi.simulate(guideway, vehicle, entry_speed=case["entry_speed"],
+                              motion=case["motion"], **solver)
+        s = result.summary
+        row["status"], row["message"] = str(result.status), str(result.message)
+        for k in FLOAT_RESULTS:
+            if k != "wall_time_s":
+                row[k] = _number(s.get(k))
+        row["contact_lost"] = bool(s.get("contact_lost", False))
+        row["n_steps"] = int(s.get("n_steps", len(result.history)))
+        spans = result.spans.copy()
+        history = downsample(result.history, points_per_span)
+    except Exception as exc:  # noqa: BLE001 - a failing case is data, not a crash
+        row["status"] = "error"
+        row["message"] = f"{type(exc).__name__}: {exc}"
+        row["traceback"] = traceback.format_exc()
+        for k in FLOAT_RESULTS:
+            row[k] = math.nan
+        row["contact_lost"], row["n_steps"] = False, 0
+        spans, history = pd.DataFrame(columns=list(SPAN_COLUMNS[1:])), pd.DataFrame()
+    row["wall_time_s"] = time.perf_counter() - start
+    spans.insert(0, "case_id", case["case_id"])
+    if not history.empty:
+        history.insert(0, "case_id", case["case_id"])
+    return row, spans, history
+
+
+def cases_frame(rows: list[dict]) -> pd.DataFrame:
+    """The cases table with its columns in the documented order and fixed dtypes."""
+    columns = [*PARAMETER_COLUMNS, "case_id", *RESULT_COLUMNS, *EXTRA_COLUMNS]
+    df = pd.DataFrame([{c: r.get(c) for c in columns} for r in rows], columns=columns)
+    for c in FLOAT_RESULTS:
+        df[c] = df[c].astype("float64")
+    df["contact_lost"] = df["contact_lost"].astype(bool)
+    df["n_steps"] = df["n_steps"].astype("int64")
+    return df
+
+
+def spans_frame(parts: list[pd.DataFrame]) -> pd.DataFrame:
+    """All spans rows, typed, in case and span order."""
+    parts = [p for p in parts if len(p)]
+    if not parts:
+        return pd.DataFrame({c: pd.Series(dtype="float64") for c in SPAN_COLUMNS})\
+            .astype({"case_id": "object", "span": "int64"})
+    df = pd.concat(parts, ignore_index=True)[list(SPAN_COLUMNS)]
+    df["span"] = df["span"].astype("int64")
+    for c in SPAN_COLUMNS[2:]:
+        df[c] = df[c].astype("float64")
+    return df.sort_values(["case_id", "span"], kind="stable").reset_index(drop=True)
+
+
+def run_batch(cases: list[dict], solver: dict, points_per_span: int, log=None):
+    """Run every case of a batch; ``(cases, spans, histories)`` DataFrames."""
+    rows, spans, histories = [], [], []
+    for case in cases:
+        row, sp, hist = run_case(case, solver, points_per_span)
+        rows.append(row)
+        spans.append(sp)
+        if not hist.empty:
+            histories.append(hist)
+        if log is not None:
+            log(f"{case['case_id']}: {row['status']} in {row['wall_time_s']:.2f} s"
+                f" - {row['message']}" + (f"\n{row['traceback']}" if "traceback" in row else ""))
+    history = pd.concat(histories, ignore_index=True) if histories else pd.DataFrame(
+        {"case_id": pd.Series(dtype="object")})
+    return cases_frame(rows), spans_frame(spans), history

@@ -1,0 +1,228 @@
+"""Campaign configuration: numeric coercion, JSON-schema validation, defaults and the hash.
+
+Every problem found is collected and reported at once, each message naming the key (as a
+dotted path such as ``guideway.EI``), the value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import math
+import re
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+from .._validate import did_you_mean
+
+SCHEMA_PATH = Path("workflow") / "schemas" / "config.schema.yaml"
+GROUPS = ("vehicle", "guideway")
+_NUMBER = re.compile(r"^\s*[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*$")
+
+
+class ConfigError(ValueError):
+    """The campaign configuration is invalid; ``errors`` lists every problem found."""
+
+    def __init__(self, errors: list[str]):
+        self.errors = list(errors)
+        super().__init__("invalid campaign configuration:\n"
+                         + "\n".join(f"  - {e}" for e in self.errors))
+
+
+def load_schema(path: str | Path) -> dict:
+    """The JSON schema of a campaign, read from YAML."""
+    with open(path, encoding="utf-8") as fh:
+        return yaml.safe_load(fh)
+
+
+def replace_sweep(config: dict, user_configs: list[dict]) -> dict:
+    """``config`` with ``sweep`` taken whole from the last user config that defines one.
+
+    Snakemake merges ``--configfile`` and ``--config`` into the default config key by key,
+    which would add the default campaign's sweep axes to the user's; a user's ``sweep``
+    replaces the default instead.
+    """
+    config = dict(config)
+    for user in user_configs:
+        if isinstance(user, dict) and "sweep" in user:
+            config["sweep"] = copy.deepcopy(user["sweep"])
+    return config
+
+
+def _as_number(value, integer: bool):
+    """``value`` as a number if it is a string that spells one (``"1.0e9"``), else unchanged."""
+    if isinstance(value, str) and _NUMBER.match(value):
+        x = float(value)
+        if integer or (x.is_integer() and re.fullmatch(r"\s*[-+]?\d+\s*", value)):
+            return int(x) if x.is_integer() else x
+        return x
+    if integer and isinstance(value, float) and value.is_integer():
+        return int(value)
+    return value
+
+
+def _coerce(value, schema: dict, root: dict):
+    """Coerce numeric strings where ``schema`` asks for a number (following ``$ref``)."""
+    if "$ref" in schema:
+        node = root
+        for part in schema["$ref"].lstrip("#/").split("/"):
+            node = node[part]
+        schema = node
+    kind = schema.get("type")
+    if kind in ("number", "integer"):
+        return _as_number(value, kind == "integer")
+    if kind == "array" and isinstance(value, list) and "items" in schema:
+        return [_coerce(v, schema["items"], root) for v in value]
+    if kind == "object" and isinstance(value, dict):
+        props = schema.get("properties")
+        if props is None:  # free-form numerical options (solver): coerce every numeric string
+            return {k: _as_number(v, False) for k, v in value.items()}
+        return {k: _coerce(v, props[k], root) if k in props else v for k, v in value.items()}
+    return value
+
+
+def _fill_defaults(config: dict, schema: dict) -> dict:
+    out = dict(config)
+    for key, sub in schema.get("properties", {}).items():
+        if key not in out and "default" in sub:
+            out[key] = copy.deepcopy(sub["default"])
+        if sub.get("type") == "object" and "properties" in sub and isinstance(out.get(key), dict) \
+                and key != "sweep":
+            out[key] = _fill_defaults(out[key], sub)
+    return out
+
+
+def _key(path) -> str:
+    parts = [str(p) for p in path]
+    out = ""
+    for p in parts:
+        out += f"[{p}]" if p.isdigit() else (f".{p}" if out else p)
+    return out or "(top level)"
+
+
+def _describe(err: jsonschema.ValidationError) -> str:
+    """A one-line message naming the key, the value and what is allowed."""
+    key, v, value = _key(err.absolute_path), err.validator, err.instance
+    s = err.schema
+    if v == "additionalProperties":
+        allowed = list(s.get("properties", {}))
+        extra = [k for k in value if k not in allowed]
+        where = f"{key}." if err.absolute_path else ""
+        return "; ".join(f"{where}{k}: unknown key{did_you_mean(k, allowed)}; allowed keys: "
+                         f"{', '.join(allowed)}" for k in extra)
+    if v == "type":
+        want = s["type"] if isinstance(s["type"], str) else " or ".join(s["type"])
+        article = "an" if want[0] in "aeiou" else "a"
+        hint = " (a list of values)" if want == "array" else ""
+        return (f"{key} = {value!r}: expected {article} {want}{hint}, "
+                f"got {type(value).__name__}")
+    if v == "enum":
+        return (f"{key} = {value!r}: allowed values: {', '.join(map(str, s['enum']))}"
+                f"{did_you_mean(value, [str(e) for e in s['enum']])}")
+    bounds = {"minimum": ">=", "exclusiveMinimum": ">", "maximum": "<=", "exclusiveMaximum": "<"}
+    if v in bounds:
+        return f"{key} = {value!r}: must be {bounds[v]} {s[v]:g}"
+    if v == "minItems":
+        return f"{key} = {value!r}: must be a non-empty list of values"
+    if v == "uniqueItems":
+        return f"{key} = {value!r}: values must be distinct"
+    if v == "pattern":
+        return (f"{key} = {value!r}: must be a plain name (letters, digits, '_', '-', '.'), "
+                "used as the folder results/<campaign>/")
+    return f"{key} = {value!r}: {err.message}"
+
+
+def _non_finite(value, path) -> list[str]:
+    if isinstance(value, float) and not math.isfinite(value):
+        return [f"{_key(path)} = {value!r}: must be a finite number"]
+    if isinstance(value, dict):
+        return [e for k, v in value.items() for e in _non_finite(v, [*path, k])]
+    if isinstance(value, list):
+        return [e for i, v in enumerate(value) for e in _non_finite(v, [*path, i])]
+    return []
+
+
+def validate(config: dict, schema: dict, *, check_cases: bool = True) -> dict:
+    """Return the coerced, completed configuration, or raise ``ConfigError`` with all errors.
+
+    Checks, in order: the JSON schema (unknown keys, types, ranges, empty sweep axes),
+    finiteness, then (``check_cases``) the solver options and every case's ``vsi.Guideway``
+    and ``vsi.Vehicle``, which validate their own fields.
+    """
+    if not isinstance(config, dict):
+        raise ConfigError([f"the configuration must be a mapping, got {type(config).__name__}"])
+    config = _coerce(copy.deepcopy(config), schema, schema)
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = [_describe(e) for e in sorted(validator.iter_errors(config),
+                                            key=lambda e: [str(p) for p in e.absolute_path])]
+    errors += _non_finite(config, [])
+    if errors:
+        raise ConfigError(list(dict.fromkeys(errors)))
+    config = _fill_defaults(config, schema)
+    if check_cases:
+        errors = _semantic_errors(config)
+        if errors:
+            raise ConfigError(errors)
+    return config
+
+
+def _semantic_errors(config: dict) -> list[str]:
+    from .. import SolverOptions
+    from .cases import MAX_CASES, build_inputs, case_table
+
+    errors = []
+    try:
+        SolverOptions(**config["solver"])
+    except (TypeError, ValueError) as exc:
+        errors.append(f"solver: {exc}")
+    n = math.prod(len(v) for v in config["sweep"].values())
+    if n > MAX_CASES:
+        return errors + [f"sweep: {n} cases; at most {MAX_CASES} are allowed per campaign"]
+    cases = case_table(config)
+    for row in cases.to_dict("records"):
+        try:
+            build_inputs(row)
+        except ValueError as exc:
+            axes = {k: row[k] for k in config["sweep"]}
+            where = ", ".join(f"{k}={v}" for k, v in axes.items()) or "the base case"
+            group = "vehicle" if _field(exc) in config["vehicle"] else "guideway"
+            errors.append(f"{group}.{exc} (case {row['case_id']}: {where})")
+        if row["model"] == "force" and row["motion"] != "prescribed":
+            errors.append(f"motion = {row['motion']!r}: the 'force' model needs motion: "
+                          f"prescribed (case {row['case_id']})")
+    known = set(cases["case_id"])
+    errors += [f"report_cases: unknown case_id {c!r}{did_you_mean(c, known)}"
+               for c in config["report_cases"] if c not in known]
+    # one message per distinct problem, not one per case
+    seen, out = set(), []
+    for e in errors:
+        stem = e.split(" (case ")[0]
+        if stem not in seen:
+            seen.add(stem)
+            out.append(e)
+    return out
+
+
+def _field(exc: Exception) -> str:
+    return str(exc).split(" ", 1)[0].split("[", 1)[0]
+
+
+def config_hash(config: dict) -> str:
+    """A short SHA-256 of the validated configuration (canonical JSON)."""
+    text = json.dumps(config, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def load(path: str | Path, schema_path: str | Path = SCHEMA_PATH, *,
+         defaults: dict | None = None) -> dict:
+    """Read a campaign YAML file (optionally over ``defaults``, ``sweep`` replaced whole)."""
+    with open(path, encoding="utf-8") as fh:
+        user = yaml.safe_load(fh) or {}
+    config = {**copy.deepcopy(defaults or {}), **user}
+    for group in GROUPS:
+        if defaults and isinstance(user.get(group), dict) and isinstance(defaults.get(group), dict):
+            config[group] = {**defaults[group], **user[group]}
+    return validate(config, load_schema(schema_path))

@@ -1,0 +1,103 @@
+"""The campaign's Parquet outputs: per-batch parts, then ``cases.parquet``, ``spans.parquet``
+and the hive-partitioned ``histories/`` dataset (``histories/n_spans=<n>/part-0.parquet``).
+
+Every file is written under a temporary name in its own directory and renamed into place; the
+histories dataset is assembled in a hidden temporary folder and renamed as a whole.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+import pandas as pd
+import pyarrow.parquet as pq
+
+from ..io import write_parquet_atomic
+from .batch import cases_frame, spans_frame
+from .cases import PARAMETER_COLUMNS
+
+PARTITION_KEY = "n_spans"
+CAMPAIGN_UNITS = {
+    "entry_speed": "m/s", "mass": "kg", "rotary_inertia": "kg m^2", "wheel_radius": "m",
+    "offset": "m", "force_x": "N", "force_y": "N", "torque": "N m", "span_length": "m",
+    "n_spans": "1", "EI": "N m^2", "EA": "N", "mass_per_length": "kg/m", "damping_ratio": "1",
+    "exit_speed": "m/s", "velocity_ratio_exit": "1", "velocity_drop_pct": "%",
+    "energy_to_structure": "J", "energy_fraction": "1", "impact_energy_loss": "J",
+    "max_deflection": "m", "daf": "1", "max_contact_force_ratio": "1",
+    "min_contact_force_ratio": "1", "energy_residual": "1", "wall_time_s": "s",
+    "entry_kinetic_energy": "J", "min_speed": "m/s", "max_speed": "m/s", "traverse_time": "s",
+    "drive_work": "J", "static_max_deflection": "m", "f1_hz": "Hz", "speed_parameter": "1",
+    "contact_lost_at": "m", "span": "1", "speed_at_span_end": "m/s",
+    "cumulative_velocity_drop_pct": "%", "energy_to_structure_cumulative": "J",
+    "max_deflection_in_span": "m",
+}
+
+
+def units() -> dict[str, str]:
+    """Column units: the solver's own (``vsi.UNITS``) over the campaign's defaults."""
+    import vsi
+
+    return {**CAMPAIGN_UNITS, **getattr(vsi, "UNITS", {})}
+
+
+def write_batch(cases: pd.DataFrame, spans: pd.DataFrame, history: pd.DataFrame,
+                paths: dict[str, str], extra: dict) -> None:
+    """Write one batch's three parts; ``cases`` last, so its presence means a whole batch."""
+    u = units()
+    write_parquet_atomic(history, paths["histories"], units=u, extra=extra)
+    write_parquet_atomic(spans, paths["spans"], units=u, extra=extra)
+    write_parquet_atomic(cases, paths["cases"], units=u, extra=extra)
+
+
+def _read(paths) -> list[pd.DataFrame]:
+    return [pq.read_table(p).to_pandas() for p in paths]
+
+
+def collect(batch_cases: list[str], batch_spans: list[str], batch_histories: list[str],
+            out_cases: str, out_spans: str, out_histories: str, config: dict,
+            extra: dict) -> None:
+    """Assemble the batch parts into the campaign dataset, in case order."""
+    u = units()
+    cases = cases_frame([r for df in _read(batch_cases) for r in df.to_dict("records")])
+    cases = cases.sort_values("case_id", kind="stable").reset_index(drop=True)
+    spans = spans_frame(_read(batch_spans))
+    write_parquet_atomic(cases, out_cases, units=u, extra=extra)
+    write_parquet_atomic(spans, out_spans, units=u, extra=extra)
+
+    parts = [df for df in _read(batch_histories) if len(df)]
+    keys = [PARTITION_KEY, *[k for k in config["sweep"] if k != PARTITION_KEY]]
+    out = Path(out_histories)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent))
+    try:
+        if parts:
+            history = pd.concat(parts, ignore_index=True)
+            meta = cases[["case_id", *dict.fromkeys(keys)]]
+            history = history.merge(meta, on="case_id", how="left", validate="many_to_one")
+            cols = ["case_id", *[k for k in keys if k != PARTITION_KEY]]
+            history = history[[*cols, *[c for c in history.columns if c not in cols]]]
+            history = history.sort_values(["case_id", "t"], kind="stable")
+            for n, part in history.groupby(PARTITION_KEY, sort=True):
+                part = part.drop(columns=PARTITION_KEY).reset_index(drop=True)
+                write_parquet_atomic(part, tmp / f"{PARTITION_KEY}={int(n)}" / "part-0.parquet",
+                                     units=u, extra=extra)
+        _replace_dir(tmp, out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+
+
+def _replace_dir(new: Path, target: Path) -> None:
+    """Rename ``new`` to ``target``, moving an existing ``target`` aside first."""
+    old = None
+    if target.exists():
+        old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old.", dir=target.parent))
+        os.replace(target, old / target.name)
+    os.replace(new, target)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+__all__ = ["collect", "write_batch", "units", "PARAMETER_COLUMNS", "PARTITION_KEY"]

@@ -1,0 +1,223 @@
+"""Campaign figures, drawn with matplotlib (Agg) to PNG files.
+
+Figures that fix some sweep axes hold each at its *reference value*, the middle entry of its
+list in the configuration; the time-history figures draw the ``report_cases`` (or an
+automatic choice: every entry speed at the largest span count, other axes at reference).
+"""
+
+from __future__ import annotations
+
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import pyarrow.dataset as ds  # noqa: E402
+
+TITLES = {
+    "speed_ratio": "Speed ratio against position (cf. the paper's Fig. 2)",
+    "deflection": "Contact-point deflection over the static deflection (cf. Fig. 3)",
+    "contact_force": "Contact force ratio against normalised time (cf. Fig. 4)",
+    "cumulative_drop": "Cumulative velocity drop against span index",
+    "exit_drop": "Exit velocity drop against entry speed",
+    "energy": "Energy left in the structure against entry speed",
+    "daf": "Dynamic amplification against the speed parameter",
+    "energy_residual": "Energy-balance residual of every case",
+}
+MAX_HISTORY_CASES = 6
+
+
+def reference(config: dict) -> dict:
+    """The reference value of every sweep axis: the middle entry of its list."""
+    return {k: v[len(v) // 2] for k, v in config["sweep"].items()}
+
+
+def series_axes(config: dict) -> list[str]:
+    """Up to two swept axes other than ``entry_speed`` that distinguish the lines of a plot."""
+    return [k for k in config["sweep"] if k != "entry_speed"][:2]
+
+
+def _at_reference(cases: pd.DataFrame, config: dict, free: list[str]) -> pd.DataFrame:
+    keep = np.ones(len(cases), dtype=bool)
+    for k, v in reference(config).items():
+        if k not in free:
+            keep &= (cases[k] == v).to_numpy()
+    return cases[keep]
+
+
+def history_cases(cases: pd.DataFrame, config: dict) -> list[str]:
+    """case_ids drawn in the time-history figures."""
+    if config.get("report_cases"):
+        return list(config["report_cases"])
+    pick = cases
+    if "n_spans" in config["sweep"]:
+        pick = pick[pick["n_spans"] == max(config["sweep"]["n_spans"])]
+    pick = _at_reference(pick, config, ["entry_speed", "n_spans"])
+    ids = list(pick.sort_values("entry_speed", kind="stable")["case_id"])
+    if len(ids) > MAX_HISTORY_CASES:
+        ids = [ids[i] for i in np.linspace(0, len(ids) - 1, MAX_HISTORY_CASES).round()
+               .astype(int)]
+    return ids
+
+
+def read_histories(path: str, case_ids: list[str]) -> pd.DataFrame:
+    """Stored histories of ``case_ids`` (empty frame if there are none)."""
+    files = [f for _, _, fs in os.walk(path) for f in fs if f.endswith(".parquet")]
+    if not files or not case_ids:
+        return pd.DataFrame(columns=["case_id", "t", "Y"])
+    data = ds.dataset(path, format="parquet", partitioning="hive")
+    return data.to_table(filter=ds.field("case_id").isin(case_ids)).to_pandas()
+
+
+def _label(row, axes) -> str:
+    return ", ".join(f"{k}={row[k]:g}" if isinstance(row[k], (int, float, np.number))
+                     else f"{k}={row[k]}" for k in axes)
+
+
+def _empty(ax, text="no data"):
+    ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, color="0.4")
+
+
+def _histories_figure(ax, cases, hist, ids, y_of, x_of, boundaries: bool):
+    drawn = False
+    for cid in ids:
+        h = hist[hist["case_id"] == cid].sort_values("t")
+        if h.empty:
+            continue
+        case = cases.set_index("case_id").loc[cid]
+        ax.plot(x_of(h, case), y_of(h, case), lw=1.2,
+                label=f"{cid}: v0={case['entry_speed']:g} m/s, n={case['n_spans']}")
+        drawn = True
+    if boundaries and ids:
+        sel = cases[cases["case_id"].isin(ids)]
+        if len(sel):
+            longest = sel.loc[(sel["n_spans"] * sel["span_length"]).idxmax()]
+            for k in range(int(longest["n_spans"]) + 1):
+                ax.axvline(k * longest["span_length"], color="0.6", ls=":", lw=0.8)
+    if drawn:
+        ax.legend(fontsize=7)
+    else:
+        _empty(ax)
+
+
+def _lines_against_speed(ax, cases, config, y_col, scale=1.0):
+    axes = series_axes(config)
+    sub = _at_reference(cases, config, ["entry_speed", *axes])
+    groups = sub.groupby(axes, sort=True) if axes else [((), sub)]
+    drawn = False
+    for _, g in groups:
+        g = g.sort_values("entry_speed")
+        if g[y_col].notna().any():
+            ax.plot(g["entry_speed"], g[y_col] * scale, "o-", ms=3, lw=1.2,
+                    label=_label(g.iloc[0], axes) if axes else None)
+            drawn = True
+    ax.set_xlabel("entry speed v0 (m/s)")
+    if drawn and axes:
+        ax.legend(fontsize=7)
+    if not drawn:
+        _empty(ax)
+
+
+def draw_all(cases_path: str, spans_path: str, histories_path: str, outputs: dict,
+             config: dict) -> None:
+    """Write every figure of ``TITLES`` to ``outputs[name]`` (PNG)."""
+    from ..io import atomic_path
+
+    cases = pd.read_parquet(cases_path)
+    spans = pd.read_parquet(spans_path)
+    ids = [c for c in history_cases(cases, config) if c in set(cases["case_id"])]
+    hist = read_histories(histories_path, ids)
+    threshold = config["energy_residual_threshold"]
+
+    def new(name, ncols=1):
+        fig, axs = plt.subplots(1, ncols, figsize=(6.4 * ncols, 4.0), squeeze=False)
+        fig.suptitle(TITLES[name], fontsize=10)
+        return fig, axs[0]
+
+    figs = {}
+    fig, (ax,) = new("speed_ratio")
+    _histories_figure(ax, cases, hist, ids, lambda h, c: h["Ydot"] / c["entry_speed"],
+                      lambda h, c: h["Y"], boundaries=True)
+    ax.set(xlabel="position Y (m); dotted: supports", ylabel="speed ratio Ydot / v0")
+    figs["speed_ratio"] = fig
+
+    fig, (ax,) = new("deflection")
+    _histories_figure(ax, cases, hist, ids,
+                      lambda h, c: h["u2_contact"] / c["static_max_deflection"],
+                      lambda h, c: h["Y"], boundaries=True)
+    ax.set(xlabel="position Y (m); dotted: supports",
+           ylabel="u2 at contact / largest static deflection")
+    figs["deflection"] = fig
+
+    fig, (ax,) = new("contact_force")
+    _histories_figure(ax, cases, hist, ids, lambda h, c: h["contact_force_y"] / c["force_y"],
+                      lambda h, c: h["t"] * c["entry_speed"] / (c["n_spans"] * c["span_length"]),
+                      boundaries=False)
+    ax.set(xlabel="normalised time t v0 / L_total", ylabel="contact force ratio Fc_y / F2")
+    figs["contact_force"] = fig
+
+    fig, (ax,) = new("cumulative_drop")
+    pick = cases
+    if "n_spans" in config["sweep"]:
+        pick = pick[pick["n_spans"] == max(config["sweep"]["n_spans"])]
+    pick = _at_reference(pick, config, ["entry_speed", "n_spans"])
+    joined = spans.merge(pick[["case_id", "entry_speed"]], on="case_id")
+    for v0, g in joined.groupby("entry_speed", sort=True):
+        ax.plot(g["span"], g["cumulative_velocity_drop_pct"], "o-", ms=3, label=f"v0={v0:g} m/s")
+    if len(joined):
+        ax.legend(fontsize=7)
+        ax.set_xticks(sorted(joined["span"].unique()))
+    else:
+        _empty(ax)
+    ax.set(xlabel="span index", ylabel="cumulative velocity drop (%)")
+    figs["cumulative_drop"] = fig
+
+    fig, (ax,) = new("exit_drop")
+    _lines_against_speed(ax, cases, config, "velocity_drop_pct")
+    ax.set_ylabel("velocity drop at exit (%)")
+    figs["exit_drop"] = fig
+
+    fig, (ax1, ax2) = new("energy", 2)
+    _lines_against_speed(ax1, cases, config, "energy_to_structure")
+    ax1.set_ylabel("energy to structure (J)")
+    _lines_against_speed(ax2, cases, config, "energy_fraction", scale=100.0)
+    ax2.set_ylabel("share of entry kinetic energy (%)")
+    figs["energy"] = fig
+
+    fig, (ax,) = new("daf")
+    ok = cases[np.isfinite(cases["daf"]) & np.isfinite(cases["speed_parameter"])]
+    colour = "n_spans" if "n_spans" in config["sweep"] else None
+    if len(ok):
+        for key, g in (ok.groupby(colour, sort=True) if colour else [(None, ok)]):
+            ax.plot(g["speed_parameter"], g["daf"], "o", ms=4,
+                    label=f"n_spans={key}" if colour else None)
+        if colour:
+            ax.legend(fontsize=7)
+    else:
+        _empty(ax)
+    ax.set(xlabel="speed parameter v0 / (2 f1 L)", ylabel="DAF = max deflection / static")
+    figs["daf"] = fig
+
+    fig, (ax,) = new("energy_residual")
+    res = cases["energy_residual"].abs().to_numpy()
+    x = np.arange(len(cases))
+    finite = np.isfinite(res)
+    high = finite & (res > threshold)
+    ax.semilogy(x[finite & ~high], np.maximum(res[finite & ~high], 1e-18), "o", ms=3,
+                label="within threshold")
+    if high.any():
+        ax.semilogy(x[high], res[high], "o", ms=4, color="tab:red", label="above threshold")
+    if threshold > 0:
+        ax.axhline(threshold, color="tab:red", ls="--", lw=0.8, label=f"threshold {threshold:g}")
+    ax.legend(fontsize=7)
+    ax.set(xlabel="case index (case_id order)", ylabel="|energy residual|")
+    figs["energy_residual"] = fig
+
+    for name, fig in figs.items():
+        fig.tight_layout()
+        with atomic_path(outputs[name]) as tmp:
+            fig.savefig(tmp, format="png", dpi=100)
+        plt.close(fig)

@@ -1,0 +1,47 @@
+"""Batches of cases, then the campaign dataset."""
+
+localrules:
+    collect,
+
+
+rule run_batch:
+    output:
+        cases="results/{campaign}/batches/{batch}/cases.parquet",
+        spans="results/{campaign}/batches/{batch}/spans.parquet",
+        histories="results/{campaign}/batches/{batch}/histories.parquet",
+    params:
+        cases=lambda w: BATCHES[w.batch],
+        solver=CONFIG["solver"],
+        points_per_span=CONFIG["history_points_per_span"],
+        numba_cache=NUMBA_CACHE,
+    resources:
+        runtime=lambda w: campaign_cases.batch_runtime_min(BATCHES[w.batch]),
+        mem_mb=2000,
+    threads: 1
+    log:
+        "results/{campaign}/logs/run_batch/{batch}.log",
+    conda:
+        "../envs/vsi.yaml"
+    script:
+        "../scripts/run_batch.py"
+
+
+rule collect:
+    input:
+        cases=batch_parts("cases"),
+        spans=batch_parts("spans"),
+        histories=batch_parts("histories"),
+    output:
+        cases="results/{campaign}/cases.parquet",
+        spans="results/{campaign}/spans.parquet",
+        histories=directory("results/{campaign}/histories"),
+    params:
+        config=CONFIG,
+        config_hash=CONFIG_HASH,
+        numba_cache=NUMBA_CACHE,
+    log:
+        "results/{campaign}/logs/collect.log",
+    conda:
+        "../envs/vsi.yaml"
+    script:
+        "../scripts/collect.py"

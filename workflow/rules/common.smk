@@ -1,0 +1,68 @@
+"""Configuration (validated before anything runs), the cases and their batches; no physics."""
+
+import sys
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(workflow.basedir)
+# Prefer the vsi package that ships with this workflow (a plain copy of the files works too).
+if (ROOT / "vsi" / "__init__.py").exists():
+    sys.path.insert(0, str(ROOT))
+
+import vsi
+from vsi.campaign import cases as campaign_cases
+from vsi.campaign import config as campaign_config
+
+
+def _user_configs():
+    """Configs given on the command line (--configfile, then --config), in order."""
+    users = []
+    for path in workflow.config_settings.configfiles:
+        with open(path, encoding="utf-8") as fh:
+            users.append(yaml.safe_load(fh) or {})
+    users.append(dict(workflow.config_settings.config))
+    return users
+
+
+# A user's `sweep` replaces the default campaign's sweep as a whole (Snakemake would merge
+# the two mappings key by key and silently add the default axes).
+try:
+    CONFIG = campaign_config.validate(
+        campaign_config.replace_sweep(config, _user_configs()),
+        campaign_config.load_schema(ROOT / "workflow" / "schemas" / "config.schema.yaml"),
+    )
+except campaign_config.ConfigError as exc:
+    sys.exit(f"vsi: {exc}")
+
+CAMPAIGN = CONFIG["campaign"]
+OUT = f"results/{CAMPAIGN}"
+BATCHES = campaign_cases.batches(CONFIG)
+CONFIG_HASH = campaign_config.config_hash(CONFIG)
+# Jobs compile into (or load from) this cache unless NUMBA_CACHE_DIR is set already.
+NUMBA_CACHE = f"results/.numba-cache/vsi-{vsi.__version__}"
+N_CASES = sum(len(b) for b in BATCHES.values())
+
+if workflow.is_main_process:
+    mb = campaign_cases.estimated_disk_bytes(CONFIG) / 1e6
+    print(f"vsi campaign {CAMPAIGN!r}: {N_CASES} cases in {len(BATCHES)} batches of up to "
+          f"{CONFIG['batch_size']}; about {mb:.1f} MB to write (upper estimate) under {OUT}/",
+          file=sys.stderr)
+
+wildcard_constraints:
+    campaign=CAMPAIGN,
+    batch="|".join(BATCHES),
+
+
+def batch_parts(kind):
+    """The `kind` part (cases, spans or histories) of every batch."""
+    return [f"{OUT}/batches/{b}/{kind}.parquet" for b in BATCHES]
+
+
+FIGURES = ("speed_ratio", "deflection", "contact_force", "cumulative_drop", "exit_drop",
+           "energy", "daf", "energy_residual")
+
+
+def campaign_outputs():
+    return [f"{OUT}/cases.parquet", f"{OUT}/spans.parquet", f"{OUT}/histories",
+            f"{OUT}/report.html"]

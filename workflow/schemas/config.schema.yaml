@@ -1,0 +1,166 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: vsi campaign configuration
+description: >
+  One campaign: a base vehicle and guideway, the axes of a parameter sweep (their cartesian
+  product is the list of cases), and how the cases are batched, stored and reported.
+  Numbers written as 1.0e9 (which YAML reads as strings) are taken as the numbers they mean.
+type: object
+additionalProperties: false
+properties:
+  campaign:
+    type: string
+    pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+    description: Name of the campaign; outputs go to results/<campaign>/.
+    default: default
+  motion:
+    type: string
+    enum: [free, prescribed]
+    description: Nominal motion of the vehicle, free (unknown, the paper's model) or prescribed (constant speed).
+    default: free
+  entry_speed:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1000
+    description: Entry speed v0 (m/s) of every case unless entry_speed is swept.
+    default: 100.0
+  vehicle:
+    type: object
+    additionalProperties: false
+    description: The base vehicle (vsi.Vehicle); any of its keys may be swept.
+    default: {}
+    properties:
+      model:
+        type: string
+        enum: [wheel, magnet_a, magnet_b, magnet_c, force]
+        description: Contact model; force is a massless moving force (prescribed motion only).
+        default: wheel
+      mass:
+        type: number
+        minimum: 0
+        description: Vehicle mass M (kg); > 0 except for the force model, where it is 0.
+        default: 3000.0
+      rotary_inertia:
+        type: number
+        minimum: 0
+        description: Rotary inertia I_w about the centre of mass (kg m^2); 0 unless a wheel.
+        default: 135.0
+      wheel_radius:
+        type: number
+        exclusiveMinimum: 0
+        description: Wheel radius R (m).
+        default: 0.3
+      offset:
+        type: number
+        minimum: 0
+        description: Distance Rbar from the beam centroid to the centre of mass (m).
+        default: 0.9
+      force_x:
+        type: number
+        description: Applied force F1 along the guideway (N).
+        default: 0.0
+      force_y:
+        type: number
+        description: Applied force F2 across the guideway (N); negative is down.
+        default: -600000.0
+      torque:
+        type: number
+        description: Applied torque T on a wheel (N m).
+        default: 0.0
+  guideway:
+    type: object
+    additionalProperties: false
+    description: The base guideway (vsi.Guideway), n_spans equal spans; any key may be swept.
+    default: {}
+    properties:
+      layout:
+        type: string
+        enum: [continuous, simply_supported]
+        description: One continuous beam over n_spans + 1 supports, or a chain of simply supported spans.
+        default: continuous
+      span_length:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10000
+        description: Length L of every span (m).
+        default: 24.0
+      n_spans:
+        type: integer
+        minimum: 1
+        maximum: 256
+        description: Number of spans.
+        default: 1
+      EI:
+        type: number
+        exclusiveMinimum: 0
+        description: Bending stiffness EI (N m^2).
+        default: 1.0e+9
+      EA:
+        type: number
+        exclusiveMinimum: 0
+        description: Axial stiffness EA (N).
+        default: 5.0e+9
+      mass_per_length:
+        type: number
+        exclusiveMinimum: 0
+        description: Mass per unit length A_p (kg/m).
+        default: 1250.0
+      damping_ratio:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        description: Rayleigh damping ratio of the guideway.
+        default: 0.0
+  sweep:
+    type: object
+    additionalProperties: false
+    description: >
+      Sweep axes, each a non-empty list of values; the cases are their cartesian product in
+      the order the axes are written (the last axis varies fastest). A campaign file given
+      with --configfile replaces this mapping as a whole.
+    default: {}
+    properties:
+      entry_speed: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/entry_speed"}, description: Entry speeds (m/s).}
+      model: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/vehicle/properties/model"}, description: Vehicle models.}
+      mass: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/vehicle/properties/mass"}, description: Vehicle masses (kg).}
+      rotary_inertia: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/vehicle/properties/rotary_inertia"}, description: Rotary inertias (kg m^2).}
+      wheel_radius: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/vehicle/properties/wheel_radius"}, description: Wheel radii (m).}
+      offset: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/vehicle/properties/offset"}, description: Offsets Rbar (m).}
+      force_x: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/vehicle/properties/force_x"}, description: Forces F1 (N).}
+      force_y: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/vehicle/properties/force_y"}, description: Forces F2 (N).}
+      torque: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/vehicle/properties/torque"}, description: Torques T (N m).}
+      layout: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/guideway/properties/layout"}, description: Guideway layouts.}
+      span_length: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/guideway/properties/span_length"}, description: Span lengths (m).}
+      n_spans: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/guideway/properties/n_spans"}, description: Span counts.}
+      EI: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/guideway/properties/EI"}, description: Bending stiffnesses (N m^2).}
+      EA: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/guideway/properties/EA"}, description: Axial stiffnesses (N).}
+      mass_per_length: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/guideway/properties/mass_per_length"}, description: Masses per length (kg/m).}
+      damping_ratio: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/guideway/properties/damping_ratio"}, description: Damping ratios.}
+  batch_size:
+    type: integer
+    minimum: 1
+    maximum: 100000
+    description: Cases per job (one interpreter runs a whole batch).
+    default: 16
+  history_points_per_span:
+    type: integer
+    minimum: 2
+    maximum: 1000000
+    description: Time-history rows kept per case and span (evenly spaced in step index).
+    default: 200
+  solver:
+    type: object
+    description: Numerical options passed to vsi.simulate (validated by vsi.SolverOptions).
+    default: {}
+  energy_residual_threshold:
+    type: number
+    minimum: 0
+    description: Cases whose |energy_residual| exceeds this are flagged in the report.
+    default: 1.0e-6
+  report_cases:
+    type: array
+    items: {type: string}
+    uniqueItems: true
+    description: >
+      case_id values drawn in the time-history figures; empty picks up to six cases
+      automatically (every entry speed at the largest span count, other axes at their middle value).
+    default: []
