@@ -16,11 +16,17 @@ from pathlib import Path
 import jsonschema
 import yaml
 
-from .._validate import did_you_mean
+from .._validate import did_you_mean as _close_match
 
 SCHEMA_PATH = Path("workflow") / "schemas" / "config.schema.yaml"
 GROUPS = ("vehicle", "guideway")
 _NUMBER = re.compile(r"^\s*[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*$")
+
+
+def did_you_mean(word, candidates) -> str:
+    """`` (did you mean 'x'?)`` for a candidate equal but for case, else the closest one."""
+    same = [c for c in candidates if str(c).lower() == str(word).lower()]
+    return f" (did you mean {same[0]!r}?)" if same else _close_match(word, candidates)
 
 
 class ConfigError(ValueError):
@@ -174,10 +180,13 @@ def _semantic_errors(config: dict) -> list[str]:
     from .cases import MAX_CASES, build_inputs, case_table
 
     errors = []
+    make = getattr(SolverOptions, "from_kwargs", SolverOptions)
     try:
-        SolverOptions(**config["solver"])
+        make(**config["solver"])
     except (TypeError, ValueError) as exc:
-        errors.append(f"solver: {exc}")
+        text = str(exc)
+        errors.append(text.replace("solver options:", "solver:", 1)
+                      if text.startswith("solver options:") else f"solver.{text}")
     n = math.prod(len(v) for v in config["sweep"].values())
     if n > MAX_CASES:
         return errors + [f"sweep: {n} cases; at most {MAX_CASES} are allowed per campaign"]

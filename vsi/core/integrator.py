@@ -1,0 +1,521 @@
+"""Energy-conserving time integration of the coupled vehicle-guideway system.
+
+The vehicle's position ``y = (y1, y2)`` and the generalised coordinates ``x = (Y, q)`` are
+tied by the holonomic constraint ``y = phi(x)`` (:mod:`vsi.core.kinematics`). In these
+coordinates every energy is quadratic or linear,
+
+    E = 1/2 M |ydot|^2 + 1/2 (I_w/R^2) Ydot^2 + 1/2 qdot^T M_b qdot + 1/2 q^T K q
+        - F . y - (T/R) Y,
+
+and the nonlinearity sits in the constraint alone. One step is the constrained midpoint rule
+with a discrete derivative ``G`` of the constraint (Gonzalez, J. Nonlinear Sci. 9, 1999):
+
+    M (v_y1 - v_y0) / dt = F + lam,                      y1 = phi(x1),
+    D (v_x1 - v_x0) / dt = -grad V(x_mid) - G^T lam - C v_mid,   x1 - x0 = dt v_mid,
+
+with ``v_mid = (v0 + v1)/2``. Because ``G (x1 - x0) = phi(x1) - phi(x0)`` exactly, the step
+changes ``E`` by exactly ``-dt v_mid^T C v_mid`` (plus the drive's work ``P dY`` under
+prescribed motion): the discrete energy balance closes to the Newton tolerance at any step
+size, and the scheme is second-order accurate and unconditionally stable. ``-lam`` is the
+contact force on the guideway at the midpoint of the step.
+
+Eliminating ``y`` and ``lam`` leaves a nonlinear system in ``(Y1, q1)``, solved by Newton:
+a banded matrix ``A = (2/dt^2 + a0/dt) M_b + (1/2 + a1/dt) K`` (factored once per step size)
+plus a rank-two update from the vehicle (Woodbury) and a border for ``Y`` (Schur
+complement), so each iteration costs four banded solves: time per step is linear in the
+number of structural coordinates.
+"""
+
+import numpy as np
+
+from ._jit import jit
+from .banded import band_cholesky, band_matvec, band_quadratic, band_solve
+from .kinematics import (contact_jacobian, contact_position, discrete_derivative,
+                         field_values, point_basis, scatter)
+
+# status codes (mapped to names and messages in vsi.result)
+RUNNING, EXITED, STALLED, DIVERGED, TIME_LIMIT, CONTACT_LOST = 0, 1, 2, 3, 4, 5
+
+# history columns written by the kernel
+(H_T, H_Y, H_YDOT, H_SPAN, H_U1C, H_U2C, H_MID, H_KV, H_KB, H_UB, H_WEXT, H_WDRV, H_WIMP,
+ H_DISS, H_IMPACT, H_JUMP, H_FC1, H_FC2, H_YDDOT, H_P, H_Y1, H_Y2, H_DRIFT, H_ITER,
+ N_HIST) = range(25)
+
+# vehicle parameter vector
+V_M, V_IY, V_TR, V_RBAR, V_F1, V_F2, V_ALPHA, V_BETA, V_SO, V_WHEEL, N_VEH = range(11)
+# solver option vector
+(O_V0, O_DT, O_TMAX, O_MAXSTEPS, O_TOL, O_MAXIT, O_STOPLOSS, O_PRESCRIBED, O_QSCALE,
+ O_YSCALE, N_OPT) = range(11)
+# info vector returned
+(I_STATUS, I_NROWS, I_T, I_Y, I_EXIT_SPEED, I_E_STRUCT, I_LOST, I_LOST_AT, I_MIN_U2,
+ I_FAIL_T, I_MAX_FC, I_MIN_FC, I_FIRST_LOSS_T, N_INFO) = range(14)
+
+
+@jit
+def bordered_solve(L, use_u, U1, U2, V1, V2, Z1, Z2, f, e, a, b1, b2, z, wf, has_border):
+    """Solve ``[[a, e^T], [f, B]] [y; z] = [b1; b2]`` with ``B = A + U1 V1^T + U2 V2^T``.
+
+    ``L`` is the banded Cholesky factor of ``A``. Without a border only ``B z = b2`` is
+    solved. Returns ``y``; ``z`` receives the rest. ``Z1, Z2, wf``: work vectors.
+    """
+    band_solve(L, b2, z)
+    if has_border:
+        band_solve(L, f, wf)
+    if use_u:
+        band_solve(L, U1, Z1)
+        band_solve(L, U2, Z2)
+        g11 = 1.0 + V1 @ Z1
+        g12 = V1 @ Z2
+        g21 = V2 @ Z1
+        g22 = 1.0 + V2 @ Z2
+        det = g11 * g22 - g12 * g21
+        _woodbury(z, Z1, Z2, V1, V2, g11, g12, g21, g22, det)
+        if has_border:
+            _woodbury(wf, Z1, Z2, V1, V2, g11, g12, g21, g22, det)
+    if not has_border:
+        return 0.0
+    y = (b1 - e @ z) / (a - e @ wf)
+    z -= wf * y
+    return y
+
+
+@jit
+def _woodbury(w, Z1, Z2, V1, V2, g11, g12, g21, g22, det):
+    # w <- w - Z G^{-1} V^T w   (the Sherman-Morrison-Woodbury correction, rank two)
+    r1 = V1 @ w
+    r2 = V2 @ w
+    s1 = (g22 * r1 - g12 * r2) / det
+    s2 = (-g21 * r1 + g11 * r2) / det
+    w -= Z1 * s1 + Z2 * s2
+
+
+@jit
+def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mid, H_mid,
+              M_band, K_band, a0, a1, veh, opt, hist_capacity):
+    """Run one crossing. Returns ``(hist, info, span_speed, span_energy, span_min_u2,
+    span_impact)``; ``hist`` has ``info[I_NROWS]`` valid rows of ``N_HIST`` columns."""
+    n_spans = span_start.shape[0]
+    n = M_band.shape[1]
+    M, Iy, TR, Rbar = veh[V_M], veh[V_IY], veh[V_TR], veh[V_RBAR]
+    F1, F2, alpha, beta, so = veh[V_F1], veh[V_F2], veh[V_ALPHA], veh[V_BETA], veh[V_SO]
+    is_wheel = veh[V_WHEEL] > 0.5
+    v0, dt_nom, t_max = opt[O_V0], opt[O_DT], opt[O_TMAX]
+    max_steps, tol, max_it = int(opt[O_MAXSTEPS]), opt[O_TOL], int(opt[O_MAXIT])
+    stop_on_loss, prescribed = opt[O_STOPLOSS] > 0.5, opt[O_PRESCRIBED] > 0.5
+    q_scale, Y_scale = opt[O_QSCALE], opt[O_YSCALE]
+    L_total = span_end[n_spans - 1]
+
+    hist = np.empty((hist_capacity, N_HIST))
+    info = np.full(N_INFO, np.nan)
+    span_speed = np.full(n_spans, np.nan)
+    span_energy = np.full(n_spans, np.nan)
+    span_min_u2 = np.zeros(n_spans)
+    span_impact = np.zeros(n_spans)
+
+    # state
+    q = np.zeros(n)
+    vq = np.zeros(n)
+    Y, vY, t = 0.0, v0, 0.0
+    s = 0
+    vals0 = np.zeros((6, 10))
+    vals1 = np.zeros((6, 10))
+    F0 = np.zeros(6)
+    F1f = np.zeros(6)
+    Fb0 = np.zeros(6)
+    Fb1 = np.zeros(6)
+    e0 = point_basis(Y, s, span_start, h, n_el, n_spans, qt, qs, ct, cs, vals0)
+    field_values(vals0, e0, el_dofs, q, F0)
+    g1, g2 = contact_position(F0, alpha, beta, Rbar, so)
+    y1, y2 = Y + g1, Rbar + g2
+    y1_ref, y2_ref = y1, y2
+    vy1, vy2 = v0, 0.0  # the beam is at rest: ydot = (Ydot, 0)
+    Wext = Wdrv = Wimp = Diss = Impact = Wjump = 0.0
+
+    # work vectors
+    dq = np.zeros(n)
+    q1 = np.zeros(n)
+    qbar = np.zeros(n)
+    bn = np.zeros(n)
+    tmp = np.zeros(n)
+    rq = np.zeros(n)
+    c1 = np.zeros(n)
+    c2 = np.zeros(n)
+    J1q = np.zeros(n)
+    J2q = np.zeros(n)
+    U1 = np.zeros(n)
+    U2 = np.zeros(n)
+    fY = np.zeros(n)
+    eY = np.zeros(n)
+    Z1 = np.zeros(n)
+    Z2 = np.zeros(n)
+    wf = np.zeros(n)
+    z = np.zeros(n)
+    A_band = np.empty_like(M_band)
+    LA = np.empty_like(M_band)
+    LM = np.empty_like(M_band)
+    band_cholesky(M_band, LM)
+    dt_fact = -1.0
+
+    nrow = 0
+    hist, nrow = _push(hist, nrow)
+    _record(hist, nrow - 1, t, Y, vY, s, F0, q, vq, M_band, K_band, el_dofs, e_mid,
+            H_mid, M, Iy, vy1, vy2, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, 0.0)
+    min_u2 = 0.0
+    status = RUNNING
+    lost, lost_at, first_loss_t = False, np.nan, np.nan
+    max_fc, min_fc = -np.inf, np.inf
+    fail_t = np.nan
+    steps = 0
+    dt = dt_nom
+
+    while status == RUNNING:
+        if steps >= max_steps or t >= t_max - 1e-12 * dt_nom:
+            status = TIME_LIMIT
+            break
+        landing = False
+        target = span_end[s]
+        dt = min(dt_nom, t_max - t)
+        if prescribed and Y + v0 * dt >= target:
+            dt = (target - Y) / v0
+            landing = True
+        # Newton solve of the step; under free motion a step past the span end is repeated
+        # with a regula-falsi-corrected dt until it lands on the end (a change of kinematics)
+        ok = False
+        bracket = False
+        dt_a, Y_a, dt_b, Y_b = 0.0, Y, 0.0, Y
+        side = 0
+        halvings = 0
+        it = 0
+        e1 = -1
+        lam1 = lam2 = G1Y = G2Y = 0.0
+        dY = 0.0
+        for attempt in range(60):
+            if dt != dt_fact:
+                for d in range(M_band.shape[0]):
+                    for j in range(n):
+                        A_band[d, j] = ((2.0 / dt**2 + a0 / dt) * M_band[d, j]
+                                        + (0.5 + a1 / dt) * K_band[d, j])
+                if not band_cholesky(A_band, LA):
+                    break
+                dt_fact = dt
+            conv, it, e1, dY, lam1, lam2, G1Y, G2Y = _newton(
+                dt, Y, vY, q, vq, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
+                span_start, h, n_el, n_spans, qt, qs, ct, cs, el_dofs, M_band, K_band,
+                A_band, LA, M, Iy, TR, Rbar, F1, F2, alpha, beta, so, tol, max_it,
+                q_scale, Y_scale, vals1, F1f, Fb0, Fb1, dq, q1, qbar, bn, tmp, rq, c1, c2,
+                J1q, J2q, U1, U2, fY, eY, Z1, Z2, wf, z)
+            if not conv:
+                if bracket or landing or halvings >= 6:
+                    break
+                halvings += 1  # a hard step: retry it with half the step size
+                dt *= 0.5
+                continue
+            Yn = Y + dY
+            if prescribed or landing or (not bracket and Yn <= target):
+                ok = True
+                break
+            if abs(Yn - target) <= 1e-11 * Y_scale:
+                ok = True
+                landing = True
+                break
+            if not bracket:
+                bracket = True
+                dt_a, Y_a, dt_b, Y_b = 0.0, Y, dt, Yn
+            elif Yn > target:
+                dt_b, Y_b = dt, Yn
+                if side == 1:
+                    Y_a = target - 0.5 * (target - Y_a)  # Illinois: avoid a stuck end
+                side = 1
+            else:
+                dt_a, Y_a = dt, Yn
+                if side == -1:
+                    Y_b = target + 0.5 * (Y_b - target)
+                side = -1
+            dt = dt_a + (dt_b - dt_a) * (target - Y_a) / (Y_b - Y_a)
+        # accept the step
+        Y1 = Y + dY
+        g1, g2 = contact_position(F1f, alpha, beta, Rbar, so)
+        y1n, y2n = Y1 + g1, Rbar + g2
+        vy1 = 2.0 * (y1n - y1) / dt - vy1
+        vy2 = 2.0 * (y2n - y2) / dt - vy2
+        vY_new = v0 if prescribed else 2.0 * dY / dt - vY
+        Yddot = (vY_new - vY) / dt
+        P = 0.0
+        if prescribed:
+            P = G1Y * lam1 + G2Y * lam2 - TR
+            Wdrv += P * dY
+        if a0 > 0.0 or a1 > 0.0:
+            Diss += (a0 * band_quadratic(M_band, dq) + a1 * band_quadratic(K_band, dq)) / dt
+        Wext += F1 * (y1n - y1) + F2 * (y2n - y2) + TR * dY
+        for i in range(n):
+            vq[i] = 2.0 * dq[i] / dt - vq[i]
+            q[i] = q1[i]
+        y1, y2 = y1n, y2n
+        Y, vY, t = Y1, vY_new, t + dt
+        steps += 1
+        for f in range(6):
+            F0[f] = F1f[f]
+        vals0[:, :] = vals1
+        e0 = e1
+
+        fc2 = -lam2
+        if F2 != 0.0:
+            ratio = fc2 / F2
+            max_fc = max(max_fc, ratio)
+            min_fc = min(min_fc, ratio)
+            if is_wheel and ratio < 0.0 and not lost:
+                lost = True
+                lost_at = Y - 0.5 * dY
+                first_loss_t = t - 0.5 * dt
+        J1Y, J2Y = contact_jacobian(F0, vals0, e0, el_dofs, alpha, beta, Rbar, so, J1q, J2q)
+        drift = max(abs(vy1 - J1Y * vY - J1q @ vq), abs(vy2 - J2Y * vY - J2q @ vq))
+        hist, nrow = _push(hist, nrow)
+        _record(hist, nrow - 1, t, Y, vY, s, F0, q, vq, M_band, K_band, el_dofs, e_mid,
+                        H_mid, M, Iy, vy1, vy2, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2,
+                        drift)
+        hist[nrow - 1, H_FC1] = -lam1
+        hist[nrow - 1, H_FC2] = fc2
+        hist[nrow - 1, H_YDDOT] = Yddot
+        hist[nrow - 1, H_P] = P if prescribed else np.nan
+        hist[nrow - 1, H_ITER] = it
+        min_u2 = min(min_u2, _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, F0[3], s))
+        if not (np.isfinite(Y) and np.isfinite(vY) and np.isfinite(q).all()):
+            status = DIVERGED
+            fail_t = t
+            break
+        if lost and stop_on_loss:
+            status = CONTACT_LOST
+            break
+        if not prescribed and vY <= 0.0:
+            status = STALLED
+            break
+
+        if landing:
+            # change of span: a perfectly plastic impact onto the next kinematics
+            span_speed[s] = vY
+            s_new = s + 1
+            e0 = point_basis(Y, s_new, span_start, h, n_el, n_spans, qt, qs, ct, cs, vals0)
+            field_values(vals0, e0, el_dofs, q, F0)
+            J1Y, J2Y = contact_jacobian(F0, vals0, e0, el_dofs, alpha, beta, Rbar, so,
+                                        J1q, J2q)
+            vY_old, vy1_old, vy2_old = vY, vy1, vy2
+            for i in range(n):
+                tmp[i] = vq[i]  # keep the velocity before the impact
+            band_matvec(M_band, vq, rq)
+            for i in range(n):
+                rq[i] += M * (J1q[i] * vy1 + J2q[i] * vy2)
+                U1[i] = M * J1q[i]
+                U2[i] = M * J2q[i]
+                fY[i] = M * (J1q[i] * J1Y + J2q[i] * J2Y)
+            if prescribed:
+                for i in range(n):
+                    rq[i] -= fY[i] * v0
+                bordered_solve(LM, M > 0.0, U1, U2, J1q, J2q, Z1, Z2, fY, fY, 0.0, 0.0,
+                               rq, z, wf, False)
+                vY = v0
+            else:
+                aY = Iy + M * (J1Y * J1Y + J2Y * J2Y)
+                b1 = Iy * vY + M * (J1Y * vy1 + J2Y * vy2)
+                vY = bordered_solve(LM, M > 0.0, U1, U2, J1q, J2q, Z1, Z2, fY, fY, aY, b1,
+                                    rq, z, wf, True)
+            for i in range(n):
+                vq[i] = z[i]
+            vy1 = J1Y * vY + J1q @ vq
+            vy2 = J2Y * vY + J2q @ vq
+            for i in range(n):
+                tmp[i] -= vq[i]
+            carnot = 0.5 * (M * ((vy1 - vy1_old)**2 + (vy2 - vy2_old)**2)
+                            + Iy * (vY - vY_old)**2 + band_quadratic(M_band, tmp))
+            if prescribed:
+                # the drive's impulse keeps Ydot: its work closes the kinetic-energy change
+                kin_new = 0.5 * (M * (vy1**2 + vy2**2) + Iy * vY**2)
+                kin_old = 0.5 * (M * (vy1_old**2 + vy2_old**2) + Iy * vY_old**2)
+                band_matvec(M_band, vq, wf)
+                kb_new = 0.5 * (vq @ wf)
+                for i in range(n):
+                    tmp[i] = tmp[i] + vq[i]
+                band_matvec(M_band, tmp, wf)
+                kb_old = 0.5 * (tmp @ wf)
+                Wimp += kin_new + kb_new - kin_old - kb_old + carnot
+            Impact += carnot
+            span_impact[s] = carnot
+            g1, g2 = contact_position(F0, alpha, beta, Rbar, so)
+            y1n, y2n = Y + g1, Rbar + g2
+            jump = F1 * (y1n - y1) + F2 * (y2n - y2)
+            Wjump += jump
+            Wext += jump
+            y1, y2 = y1n, y2n
+            e_struct = 0.5 * (band_quadratic(M_band, vq) + band_quadratic(K_band, q))
+            span_energy[s] = e_struct
+            s = s_new
+            hist, nrow = _push(hist, nrow)
+            _record(hist, nrow - 1, t, Y, vY, s, F0, q, vq, M_band, K_band, el_dofs, e_mid,
+                    H_mid, M, Iy, vy1, vy2, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, 0.0)
+            if s == n_spans:
+                status = EXITED
+                info[I_EXIT_SPEED] = span_speed[n_spans - 1]
+                info[I_E_STRUCT] = e_struct
+
+    info[I_STATUS] = status
+    info[I_NROWS] = nrow
+    info[I_T] = t
+    info[I_Y] = Y
+    info[I_LOST] = 1.0 if lost else 0.0
+    info[I_LOST_AT] = lost_at
+    info[I_FIRST_LOSS_T] = first_loss_t
+    info[I_MIN_U2] = min_u2
+    info[I_FAIL_T] = fail_t
+    info[I_MAX_FC] = max_fc
+    info[I_MIN_FC] = min_fc
+    return hist, info, span_speed, span_energy, span_min_u2, span_impact
+
+
+@jit
+def _newton(dt, Y, vY, q, vq, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
+            span_start, h, n_el, n_spans, qt, qs, ct, cs, el_dofs, M_band, K_band,
+            A_band, LA, M, Iy, TR, Rbar, F1, F2, alpha, beta, so, tol, max_it,
+            q_scale, Y_scale, vals1, F1f, Fb0, Fb1, dq, q1, qbar, bn, tmp, rq, c1, c2,
+            J1q, J2q, U1, U2, fY, eY, Z1, Z2, wf, z):
+    """Newton iterations of one step from ``(Y, q, vY, vq, y, vy)`` over ``dt``.
+
+    Unknowns are the increments ``dY, dq``. The residual is evaluated once more after the
+    last correction, so the returned multipliers belong to the returned state. Returns
+    ``(converged, iterations, e1, dY, lam1, lam2, G1Y, G2Y)``; ``dq``, ``c1``, ``c2``,
+    ``vals1`` and ``F1f`` hold the state at the end of the step.
+    """
+    n = q.shape[0]
+    band_matvec(M_band, vq, bn)
+    band_matvec(K_band, q, tmp)
+    for i in range(n):
+        bn[i] = 2.0 / dt * bn[i] - tmp[i]
+    k = 2.0 * M / dt**2
+    kI = 2.0 * Iy / dt**2
+    dY = v0 * dt if prescribed else vY * dt
+    for i in range(n):
+        dq[i] = vq[i] * dt
+    dY_small = 1e-9 * Y_scale
+    conv = False
+    lam1 = lam2 = G1Y = G2Y = 0.0
+    e1 = -1
+    it = 0
+    while True:
+        Y1 = Y + dY
+        for i in range(n):
+            q1[i] = q[i] + dq[i]
+            qbar[i] = q[i] + 0.5 * dq[i]
+        e1 = point_basis(Y1, s, span_start, h, n_el, n_spans, qt, qs, ct, cs, vals1)
+        field_values(vals1, e1, el_dofs, q1, F1f)
+        field_values(vals1, e1, el_dofs, qbar, Fb1)
+        field_values(vals0, e0, el_dofs, qbar, Fb0)
+        g1, g2 = contact_position(F1f, alpha, beta, Rbar, so)
+        lam1 = k * (Y1 + g1 - y1 - dt * vy1) - F1
+        lam2 = k * (Rbar + g2 - y2 - dt * vy2) - F2
+        G1Y, G2Y = discrete_derivative(Y, Y1, vals0, e0, vals1, e1, el_dofs, F0, F1f,
+                                       Fb0, Fb1, alpha, beta, Rbar, so, dY_small, c1, c2)
+        if conv or it >= max_it:
+            break
+        band_matvec(A_band, dq, tmp)
+        for i in range(n):
+            rq[i] = -(tmp[i] - bn[i] + c1[i] * lam1 + c2[i] * lam2)
+        rY = kI * (dY - dt * vY) - TR + G1Y * lam1 + G2Y * lam2
+        J1Y, J2Y = contact_jacobian(F1f, vals1, e1, el_dofs, alpha, beta, Rbar, so,
+                                    J1q, J2q)
+        for i in range(n):
+            U1[i] = k * c1[i]
+            U2[i] = k * c2[i]
+            fY[i] = k * (c1[i] * J1Y + c2[i] * J2Y)
+            eY[i] = k * (G1Y * J1q[i] + G2Y * J2q[i])
+        # the multipliers act through shape functions that move with Y1 (geometric terms)
+        scatter(fY, vals1[1], e1, el_dofs, 0.5 * lam1 * alpha)
+        scatter(fY, vals1[5], e1, el_dofs, 0.5 * lam1 * beta)
+        scatter(fY, vals1[4], e1, el_dofs, 0.5 * lam2)
+        if abs(dY) >= dY_small:
+            w = 0.5 / dY
+            scatter(eY, vals1[0], e1, el_dofs, w * lam1 * alpha)
+            scatter(eY, vals0[0], e0, el_dofs, -w * lam1 * alpha)
+            scatter(eY, vals1[4], e1, el_dofs, w * lam1 * beta)
+            scatter(eY, vals0[4], e0, el_dofs, -w * lam1 * beta)
+            scatter(eY, vals1[3], e1, el_dofs, w * lam2)
+            scatter(eY, vals0[3], e0, el_dofs, -w * lam2)
+        aY = kI + k * (G1Y * J1Y + G2Y * J2Y)
+        dYc = bordered_solve(LA, M > 0.0, U1, U2, J1q, J2q, Z1, Z2, fY, eY, aY, -rY,
+                             rq, z, wf, not prescribed)
+        dqmax = 0.0
+        for i in range(n):
+            dq[i] += z[i]
+            dqmax = max(dqmax, abs(z[i]))
+        dY += dYc
+        it += 1
+        if not (np.isfinite(dYc) and np.isfinite(dqmax)):
+            return False, it, e1, dY, lam1, lam2, G1Y, G2Y
+        conv = abs(dYc) <= tol * Y_scale and dqmax <= tol * q_scale
+    return conv, it, e1, dY, lam1, lam2, G1Y, G2Y
+
+
+@jit
+def _push(hist, nrow):
+    # append a row, doubling the buffer when full
+    if nrow >= hist.shape[0]:
+        new = np.empty((2 * hist.shape[0], hist.shape[1]))
+        new[:nrow] = hist[:nrow]
+        hist = new
+    return hist, nrow + 1
+
+
+@jit
+def _record(hist, r, t, Y, vY, s, F, q, vq, M_band, K_band, el_dofs, e_mid, H_mid, M, Iy,
+            vy1, vy2, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, drift):
+    """Write the node values of one history row."""
+    row = hist[r]
+    row[H_T] = t
+    row[H_Y] = Y
+    row[H_YDOT] = vY
+    row[H_SPAN] = s + 1
+    row[H_U1C] = F[0]
+    row[H_U2C] = F[3]
+    mid = 0.0
+    for k in range(6):
+        i = el_dofs[e_mid, k]
+        if i >= 0:
+            mid += H_mid[k] * q[i]
+    row[H_MID] = mid
+    row[H_KV] = 0.5 * (M * (vy1 * vy1 + vy2 * vy2) + Iy * vY * vY)
+    row[H_KB] = 0.5 * band_quadratic(M_band, vq)
+    row[H_UB] = 0.5 * band_quadratic(K_band, q)
+    row[H_WEXT] = Wext
+    row[H_WDRV] = Wdrv
+    row[H_WIMP] = Wimp
+    row[H_DISS] = Diss
+    row[H_IMPACT] = Impact
+    row[H_JUMP] = Wjump
+    row[H_FC1] = np.nan
+    row[H_FC2] = np.nan
+    row[H_YDDOT] = np.nan
+    row[H_P] = np.nan
+    row[H_ITER] = 0
+    row[H_Y1] = y1
+    row[H_Y2] = y2
+    row[H_DRIFT] = drift
+
+
+@jit
+def _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, u2_contact, s):
+    """Smallest (most downward) ``u2`` at nodes, element midpoints and the contact point."""
+    n_elements = el_dofs.shape[0]
+    low = 0.0
+    for e in range(n_elements):
+        sp = e // n_el
+        ia = el_dofs[e, 0]
+        wa = q[ia] if ia >= 0 else 0.0
+        wm = 0.0
+        for k in range(6):
+            i = el_dofs[e, k]
+            if i >= 0:
+                wm += Hmid[sp, k] * q[i]
+        w = min(wa, wm)
+        if w < span_min_u2[sp]:
+            span_min_u2[sp] = w
+        low = min(low, w)
+    if 0 <= s < span_min_u2.shape[0] and u2_contact < span_min_u2[s]:
+        span_min_u2[s] = u2_contact
+    return min(low, u2_contact)

@@ -1,0 +1,156 @@
+"""Contact kinematics: the map ``x = (Y, q) -> y = (Y + g1, Rbar + g2)`` of each vehicle model.
+
+Fields at the contact point (index): 0 ``u1``, 1 ``u1_S``, 2 ``u1_SS``, 3 ``u2``, 4 ``u2_S``,
+5 ``u2_SS``. Each is a row vector ``a_f(Y)`` of one element's shape functions, so that
+``f = a_f(Y) . q``. The contact functions are
+
+    g1 = alpha u1 + beta u2_S + so Rbar u1_S u2_S,    g2 = u2 - so Rbar u2_S^2 / 2
+
+with ``alpha = 0`` for ``magnet_c`` (else 1), ``beta = -Rbar`` and ``so = 1`` for the
+second-order option (formulation note, Sec. 1). Besides the exact Jacobian, this module builds
+a *discrete derivative* ``G`` between two states with ``G (x1 - x0) = phi(x1) - phi(x0)``
+exactly (a secant in ``Y``, midpoint averages in ``q``, the product rule
+``d(AB) = A_bar dB + B_bar dA``), which makes the time integrator conserve energy exactly.
+"""
+
+import numpy as np
+
+from ._jit import jit
+
+N_FIELDS = 6
+
+
+@jit
+def _secant(Fb0, Fb1, f, df, dY, secant):
+    # secant of field f over the step, or the midpoint value of its S-derivative df
+    if secant:
+        return (Fb1[f] - Fb0[f]) / dY
+    return 0.5 * (Fb0[df] + Fb1[df])
+
+
+@jit
+def locate(Y, s, span_start, h, n_el, n_spans):
+    """Element index and local coordinate ``xi`` of ``Y`` on span ``s`` (``-1`` off the spans).
+
+    Points slightly outside the span are extrapolated on its first or last element, which
+    is what a Newton iterate needs before a change of span is located exactly.
+    """
+    if s < 0 or s >= n_spans:
+        return -1, 0.0
+    j = int(np.floor((Y - span_start[s]) / h[s]))
+    j = min(max(j, 0), n_el - 1)
+    xi = (Y - span_start[s]) / h[s] - j
+    return s * n_el + j, xi
+
+
+@jit
+def point_basis(Y, s, span_start, h, n_el, n_spans, qt, qs, ct, cs, vals):
+    """Fill ``vals[f, k]`` (shape ``(6, 10)``) with field ``f`` of local DOF ``k`` at ``Y``.
+
+    ``qt, qs`` / ``ct, cs``: quintic / cubic coefficient tables and DOF scalings
+    (:mod:`vsi.fem.shape`). Returns the element index (``-1``: off the guideway, all zero).
+    """
+    vals[:, :] = 0.0
+    e, xi = locate(Y, s, span_start, h, n_el, n_spans)
+    if e < 0:
+        return e
+    he = h[s]
+    for d in range(3):
+        for k in range(6):
+            p = 0.0
+            for m in range(qt.shape[2] - 1, -1, -1):
+                p = p * xi + qt[d, k, m]
+            vals[3 + d, k] = p * he ** (qs[k] - d)
+        for k in range(4):
+            p = 0.0
+            for m in range(ct.shape[2] - 1, -1, -1):
+                p = p * xi + ct[d, k, m]
+            vals[d, 6 + k] = p * he ** (cs[k] - d)
+    return e
+
+
+@jit
+def field_values(vals, e, el_dofs, q, out):
+    """``out[f] = a_f . q`` for every field (zero off the guideway)."""
+    out[:] = 0.0
+    if e < 0:
+        return
+    for k in range(10):
+        i = el_dofs[e, k]
+        if i >= 0:
+            qi = q[i]
+            for f in range(N_FIELDS):
+                out[f] += vals[f, k] * qi
+
+
+@jit
+def scatter(vec, vals_row, e, el_dofs, coef):
+    """``vec += coef * a`` for the local row ``vals_row`` of element ``e``."""
+    if e < 0 or coef == 0.0:
+        return
+    for k in range(10):
+        i = el_dofs[e, k]
+        if i >= 0:
+            vec[i] += coef * vals_row[k]
+
+
+@jit
+def contact_position(F, alpha, beta, Rbar, so):
+    """``(g1, g2)`` from the field values ``F``."""
+    g1 = alpha * F[0] + beta * F[4] + so * Rbar * F[1] * F[4]
+    g2 = F[3] - 0.5 * so * Rbar * F[4] * F[4]
+    return g1, g2
+
+
+@jit
+def contact_jacobian(F, vals, e, el_dofs, alpha, beta, Rbar, so, J1q, J2q):
+    """Exact Jacobian at one state: returns ``(dphi1/dY, dphi2/dY)``, fills ``dphi_i/dq``."""
+    J1q[:] = 0.0
+    J2q[:] = 0.0
+    if e < 0:
+        return 1.0, 0.0
+    scatter(J1q, vals[0], e, el_dofs, alpha)
+    scatter(J1q, vals[4], e, el_dofs, beta + so * Rbar * F[1])
+    scatter(J1q, vals[1], e, el_dofs, so * Rbar * F[4])
+    scatter(J2q, vals[3], e, el_dofs, 1.0)
+    scatter(J2q, vals[4], e, el_dofs, -so * Rbar * F[4])
+    J1Y = 1.0 + alpha * F[1] + beta * F[5] + so * Rbar * (F[2] * F[4] + F[1] * F[5])
+    J2Y = F[4] - so * Rbar * F[4] * F[5]
+    return J1Y, J2Y
+
+
+@jit
+def discrete_derivative(Y0, Y1, vals0, e0, vals1, e1, el_dofs, F0, F1, Fb0, Fb1,
+                        alpha, beta, Rbar, so, dY_small, c1, c2):
+    """Discrete derivative ``G`` of ``phi`` between states 0 and 1 (module docstring).
+
+    ``F0, F1``: fields of each state with its own ``q``; ``Fb0, Fb1``: fields at ``Y0, Y1``
+    evaluated with ``q_bar = (q0 + q1)/2``. Fills the q-parts ``c1, c2`` (shape ``(n,)``) and
+    returns the Y-parts ``(G1Y, G2Y)``. Where ``|Y1 - Y0| < dY_small`` the secant is replaced
+    by the midpoint derivative, which differs from it by ``O(dY^2)``.
+    """
+    dY = Y1 - Y0
+    secant = abs(dY) >= dY_small
+    s0 = _secant(Fb0, Fb1, 0, 1, dY, secant)
+    s1 = _secant(Fb0, Fb1, 1, 2, dY, secant)
+    s3 = _secant(Fb0, Fb1, 3, 4, dY, secant)
+    s4 = _secant(Fb0, Fb1, 4, 5, dY, secant)
+    A1 = 0.5 * (F0[1] + F1[1])  # u1_S averaged over the step
+    B4 = 0.5 * (F0[4] + F1[4])  # u2_S averaged over the step
+    G1Y = 1.0 + alpha * s0 + beta * s4 + so * Rbar * (A1 * s4 + B4 * s1)
+    G2Y = s3 - so * Rbar * B4 * s4
+    c1[:] = 0.0
+    c2[:] = 0.0
+    _add_half(c1, c2, vals0, e0, el_dofs, alpha, beta, Rbar, so, A1, B4)
+    _add_half(c1, c2, vals1, e1, el_dofs, alpha, beta, Rbar, so, A1, B4)
+    return G1Y, G2Y
+
+
+@jit
+def _add_half(c1, c2, vals, e, el_dofs, alpha, beta, Rbar, so, A1, B4):
+    # half of the q-part of G from one end of the step (G_q is the average of both ends)
+    scatter(c1, vals[0], e, el_dofs, 0.5 * alpha)
+    scatter(c1, vals[4], e, el_dofs, 0.5 * (beta + so * Rbar * A1))
+    scatter(c1, vals[1], e, el_dofs, 0.5 * so * Rbar * B4)
+    scatter(c2, vals[3], e, el_dofs, 0.5)
+    scatter(c2, vals[4], e, el_dofs, -0.5 * so * Rbar * B4)

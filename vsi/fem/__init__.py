@@ -1,0 +1,1 @@
+"""Finite elements of the guideway: Hermite shape functions, element matrices, assembly."""

@@ -1,0 +1,87 @@
+"""Numerical options of :func:`vsi.simulate`, validated before any computation."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+from . import _validate as check
+
+CONTACT_ORDERS = ("linear", "second_order")
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """Numerical settings of one run.
+
+    Parameters
+    ----------
+    elements_per_span : int
+        Quintic/cubic Hermite elements on every span (default 16).
+    dt : float or None
+        Time step (s). Default ``min(1 / (steps_per_period f_ax), h / (steps_per_element v0))``
+        with ``f_ax`` the lowest axial frequency of the guideway (the highest physical
+        frequency the vehicle excites strongly), ``h`` the shortest element and ``v0`` the
+        entry speed: the period of that mode and the passage over one element are both
+        resolved. The integrator is unconditionally stable and conserves energy at any step,
+        so ``dt`` is an accuracy choice only.
+    steps_per_period, steps_per_element : float
+        The two resolutions of the default ``dt`` (defaults 64 and 16).
+    contact : {"linear", "second_order"}
+        Contact functions: the paper's linearised (20), or with the second-order terms of (22).
+    t_max : float or None
+        Time limit (s); default ``time_limit_factor * L_total / v0``.
+    time_limit_factor : float
+        Default 10: a free vehicle that needs ten times the rigid crossing time has stalled
+        for any practical purpose.
+    max_steps : int or None
+        Step limit; default ``2 t_max / dt + 1000``.
+    newton_tol : float
+        Newton stops when the last correction is below ``newton_tol`` times the element length
+        (for ``Y``) and times the static deflection scale (for ``q``). Default 1e-10.
+    newton_max_iter : int
+        Iterations per step before the step is halved (up to six times), default 25.
+    stop_on_contact_loss : bool
+        End a ``wheel`` run when its vertical contact force changes sign (default False: the
+        loss is flagged and the run continues).
+    """
+
+    elements_per_span: int = 16
+    dt: float | None = None
+    steps_per_period: float = 64.0
+    steps_per_element: float = 16.0
+    contact: str = "linear"
+    t_max: float | None = None
+    time_limit_factor: float = 10.0
+    max_steps: int | None = None
+    newton_tol: float = 1e-10
+    newton_max_iter: int = 25
+    stop_on_contact_loss: bool = False
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        set_(self, "elements_per_span",
+             check.integer("elements_per_span", self.elements_per_span, low=1, high=4096))
+        if self.dt is not None:
+            set_(self, "dt", check.real("dt", self.dt, low=0.0, low_open=True))
+        for name in ("steps_per_period", "steps_per_element"):
+            set_(self, name, check.real(name, getattr(self, name), low=1.0))
+        set_(self, "contact", check.choice("contact", self.contact, CONTACT_ORDERS))
+        if self.t_max is not None:
+            set_(self, "t_max", check.real("t_max", self.t_max, low=0.0, low_open=True))
+        set_(self, "time_limit_factor",
+             check.real("time_limit_factor", self.time_limit_factor, low=1.0))
+        if self.max_steps is not None:
+            set_(self, "max_steps", check.integer("max_steps", self.max_steps, low=1))
+        set_(self, "newton_tol",
+             check.real("newton_tol", self.newton_tol, low=0.0, low_open=True, high=1e-3))
+        set_(self, "newton_max_iter",
+             check.integer("newton_max_iter", self.newton_max_iter, low=1, high=1000))
+        if not isinstance(self.stop_on_contact_loss, bool):
+            raise ValueError(f"stop_on_contact_loss = {self.stop_on_contact_loss!r}: "
+                             "expected True or False")
+
+    @classmethod
+    def from_kwargs(cls, **kwargs) -> "SolverOptions":
+        """Build from keywords, rejecting unknown ones with a 'did you mean'."""
+        check.unknown_keys("solver options", kwargs, [f.name for f in fields(cls)])
+        return cls(**kwargs)

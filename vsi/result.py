@@ -1,0 +1,68 @@
+"""The result of one run, shaped like ``scipy.integrate.solve_ivp``'s: a status, a message,
+a summary and the time history."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import pandas as pd
+
+STATUS_NAMES = {1: "exited", 2: "stalled", 3: "diverged", 4: "time_limit", 5: "contact_lost"}
+
+#: Units of the summary keys, history columns and span-table columns.
+UNITS = {
+    "t": "s", "Y": "m", "Ydot": "m/s", "Yddot": "m/s^2", "span": "1",
+    "u1_contact": "m", "u2_contact": "m", "midspan_u2": "m", "y1": "m", "y2": "m",
+    "contact_force_x": "N", "contact_force_y": "N", "drive_force": "N",
+    "kinetic_vehicle": "J", "kinetic_structure": "J", "strain_energy": "J",
+    "energy_structure": "J", "work_external": "J", "drive_work": "J",
+    "drive_impulse_work": "J", "dissipated_energy": "J", "impact_energy_loss": "J",
+    "jump_work": "J", "energy_residual": "1", "constraint_drift": "m/s",
+    "newton_iterations": "1",
+    "entry_speed": "m/s", "exit_speed": "m/s", "velocity_ratio_exit": "1",
+    "velocity_drop_pct": "%", "min_speed": "m/s", "max_speed": "m/s", "traverse_time": "s",
+    "span_exit_speeds": "m/s", "energy_to_structure": "J", "energy_fraction": "1",
+    "entry_kinetic_energy": "J", "energy_scale": "J", "max_deflection": "m",
+    "static_max_deflection": "m", "daf": "1", "f1_hz": "Hz", "speed_parameter": "1",
+    "max_contact_force_ratio": "1", "min_contact_force_ratio": "1", "contact_lost": "bool",
+    "contact_lost_at": "m", "n_steps": "1", "dt": "s", "elements_per_span": "1",
+    "speed_at_span_end": "m/s", "cumulative_velocity_drop_pct": "%",
+    "energy_to_structure_cumulative": "J", "max_deflection_in_span": "m",
+    "wall_time_s": "s",
+}
+
+
+@dataclass
+class SimulationResult:
+    """Outcome of :func:`vsi.simulate`.
+
+    Attributes
+    ----------
+    status : str
+        ``exited`` (the contact point passed the end of the last span), ``stalled``
+        (``Ydot`` reached zero on the guideway), ``diverged`` (non-finite values or Newton
+        failure), ``time_limit`` (time or step limit), ``contact_lost`` (only with
+        ``stop_on_contact_loss=True``).
+    message : str
+        Human-readable description of the termination.
+    summary : dict
+        Scalar results (see ``vsi.UNITS`` for units); NaN where a run did not get there.
+    history : pandas.DataFrame
+        One row per step (two rows, before and after, at each change of span).
+    spans : pandas.DataFrame
+        One row per span: ``span`` (from 1), ``speed_at_span_end`` (before the change of
+        span), ``cumulative_velocity_drop_pct``, ``energy_to_structure_cumulative`` (beam
+        energy just after leaving the span), ``max_deflection_in_span``,
+        ``impact_energy_loss``.
+    """
+
+    status: str
+    message: str
+    summary: dict = field(repr=False)
+    history: pd.DataFrame = field(repr=False)
+    spans: pd.DataFrame = field(repr=False)
+
+    @property
+    def success(self) -> bool:
+        """True when the vehicle crossed the whole guideway."""
+        return self.status == "exited"
