@@ -103,9 +103,10 @@ def spans_frame(parts: list[pd.DataFrame]) -> pd.DataFrame:
     if not parts:
         return pd.DataFrame({c: pd.Series(dtype="float64") for c in SPAN_COLUMNS})\
             .astype({"case_id": "object", "span": "int64"})
-    df = pd.concat(parts, ignore_index=True)[list(SPAN_COLUMNS)]
+    df = pd.concat(parts, ignore_index=True)
+    df = df[[*SPAN_COLUMNS, *[c for c in df.columns if c not in SPAN_COLUMNS]]]
     df["span"] = df["span"].astype("int64")
-    for c in SPAN_COLUMNS[2:]:
+    for c in df.columns[2:]:
         df[c] = df[c].astype("float64")
     return df.sort_values(["case_id", "span"], kind="stable").reset_index(drop=True)
 

@@ -2,8 +2,9 @@
 
 ``case_id`` is ``c`` and the zero-padded index of the case in sweep order (the axes in the
 order written, the last varying fastest), e.g. ``c0007``. Batches are a deterministic function
-of the configuration: cases sorted by estimated cost (ties by index) are dealt round-robin to
-``ceil(n_cases / batch_size)`` batches ``b000, b001, ...``, so every batch costs about the same.
+of the configuration: the cases, most expensive first (ties by index), each go to the least loaded
+of ``ceil(n_cases / batch_size)`` batches ``b000, b001, ...`` that has room, so that every
+batch costs about the same.
 """
 
 from __future__ import annotations
@@ -66,13 +67,18 @@ def estimated_cost_s(cases: pd.DataFrame) -> pd.Series:
 
 
 def assign_batches(cases: pd.DataFrame, batch_size: int) -> pd.Series:
-    """Batch id of every case (aligned with ``cases``): cost-sorted cases dealt round-robin."""
+    """Batch id of every case (aligned with ``cases``): the cases, most expensive first (ties
+    by index), each go to the least loaded batch that has room."""
     n_batches = max(1, math.ceil(len(cases) / batch_size))
     cost = estimated_cost_s(cases).to_numpy()
     order = sorted(range(len(cases)), key=lambda i: (-cost[i], i))
-    batch = [""] * len(cases)
-    for rank, i in enumerate(order):
-        batch[i] = f"b{rank % n_batches:03d}"
+    load, count, batch = [0.0] * n_batches, [0] * n_batches, [""] * len(cases)
+    for i in order:  # longest first, each to the least loaded batch with room
+        b = min((k for k in range(n_batches) if count[k] < batch_size),
+                key=lambda k: (load[k], k))
+        load[b] += cost[i]
+        count[b] += 1
+        batch[i] = f"b{b:03d}"
     return pd.Series(batch, index=cases.index, name="batch")
 
 

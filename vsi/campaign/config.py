@@ -165,6 +165,8 @@ def validate(config: dict, schema: dict, *, check_cases: bool = True) -> dict:
     errors = [_describe(e) for e in sorted(validator.iter_errors(config),
                                             key=lambda e: [str(p) for p in e.absolute_path])]
     errors += _non_finite(config, [])
+    if check_cases and isinstance(config.get("solver", {}), dict):
+        errors += _solver_errors(config.get("solver", {}))
     if errors:
         raise ConfigError(list(dict.fromkeys(errors)))
     config = _fill_defaults(config, schema)
@@ -176,17 +178,9 @@ def validate(config: dict, schema: dict, *, check_cases: bool = True) -> dict:
 
 
 def _semantic_errors(config: dict) -> list[str]:
-    from .. import SolverOptions
     from .cases import MAX_CASES, build_inputs, case_table
 
     errors = []
-    make = getattr(SolverOptions, "from_kwargs", SolverOptions)
-    try:
-        make(**config["solver"])
-    except (TypeError, ValueError) as exc:
-        text = str(exc)
-        errors.append(text.replace("solver options:", "solver:", 1)
-                      if text.startswith("solver options:") else f"solver.{text}")
     n = math.prod(len(v) for v in config["sweep"].values())
     if n > MAX_CASES:
         return errors + [f"sweep: {n} cases; at most {MAX_CASES} are allowed per campaign"]
@@ -213,6 +207,20 @@ def _semantic_errors(config: dict) -> list[str]:
             seen.add(stem)
             out.append(e)
     return out
+
+
+def _solver_errors(solver: dict) -> list[str]:
+    """The numerical options, checked by the solver's own ``SolverOptions``."""
+    from .. import SolverOptions
+
+    make = getattr(SolverOptions, "from_kwargs", SolverOptions)
+    try:
+        make(**solver)
+    except (TypeError, ValueError) as exc:
+        text = str(exc)
+        return [text.replace("solver options:", "solver:", 1)
+                if text.startswith("solver options:") else f"solver.{text}"]
+    return []
 
 
 def _field(exc: Exception) -> str:

@@ -21,7 +21,7 @@ def flags(cases: pd.DataFrame, threshold: float) -> pd.DataFrame:
     """Boolean flags of every case: contact lost, stalled, failed, residual above threshold."""
     res = cases["energy_residual"].abs()
     return pd.DataFrame({
-        "contact_lost": cases["contact_lost"].astype(bool),
+        "contact_lost": cases["contact_lost"].astype(bool) | (cases["status"] == "contact_lost"),
         "stalled": cases["status"] == "stalled",
         "failed": cases["status"].isin(FAILED),
         "residual_high": res.gt(threshold) & np.isfinite(res),

@@ -1,0 +1,226 @@
+"""Helpers for the workflow tests: a plain copy of the workflow in a temporary folder, the
+real ``snakemake`` command line, tiny campaign configs, and a minimal DevTools client."""
+
+from __future__ import annotations
+
+import atexit
+import base64
+import copy
+import functools
+import json
+import os
+import shutil
+import socket
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+PROJECT = Path(__file__).resolve().parents[1]
+WORKFLOW_FILES = ("Snakefile", "config", "workflow", "profiles/default", "vsi")
+# A few cases, few elements: the whole campaign runs in seconds once the kernels are cached.
+TINY = {
+    "campaign": "tiny",
+    "sweep": {"entry_speed": [50.0, 100.0], "n_spans": [1, 2]},
+    "batch_size": 2,
+    "history_points_per_span": 20,
+    "solver": {"elements_per_span": 4},
+}
+_TMP = Path(tempfile.mkdtemp(prefix="vsi-workflow-tests-"))
+atexit.register(shutil.rmtree, _TMP, ignore_errors=True)
+NUMBA_CACHE = _TMP / "numba-cache"
+
+
+def snakemake_exe() -> str:
+    """The ``snakemake`` next to this interpreter (the project's venv), else the one on PATH."""
+    local = Path(sys.executable).parent / "snakemake"
+    return str(local) if local.exists() else (shutil.which("snakemake") or "snakemake")
+
+
+def copy_workflow(dest: Path) -> Path:
+    """A plain copy of the workflow files (no ``.git``, no results) in ``dest``."""
+    dest.mkdir(parents=True, exist_ok=True)
+    ignore = shutil.ignore_patterns("__pycache__", "*.pyc", ".snakemake", "results")
+    for name in WORKFLOW_FILES:
+        src = PROJECT / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, ignore=ignore, dirs_exist_ok=True)
+        else:
+            (dest / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dest / name)
+    return dest
+
+
+def write_config(path: Path, config: dict) -> Path:
+    path.write_text(yaml.safe_dump(config, sort_keys=False), encoding="utf-8")
+    return path
+
+
+def env(numba_cache: Path | None = NUMBA_CACHE) -> dict:
+    """The test environment; ``numba_cache`` None leaves NUMBA_CACHE_DIR to the workflow."""
+    out = dict(os.environ)
+    out.pop("NUMBA_CACHE_DIR", None)
+    if numba_cache is not None:
+        out["NUMBA_CACHE_DIR"] = str(numba_cache)
+    return out
+
+
+def snakemake(workdir: Path, *args: str, timeout: float = 900, numba_cache=NUMBA_CACHE,
+              check: bool = True) -> subprocess.CompletedProcess:
+    """Run the real ``snakemake`` command line in ``workdir``."""
+    proc = subprocess.run([snakemake_exe(), *args], cwd=workdir, env=env(numba_cache),
+                          capture_output=True, text=True, timeout=timeout)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed ({proc.returncode}):\n"
+                             f"{proc.stdout[-4000:]}\n{proc.stderr[-8000:]}")
+    return proc
+
+
+def run_campaign(name: str, config: dict, *args: str) -> Path:
+    """Copy the workflow to a fresh folder, write ``config`` and run it; the folder."""
+    work = copy_workflow(_TMP / name)
+    write_config(work / "campaign.yaml", config)
+    snakemake(work, "--cores", "2", "--configfile", "campaign.yaml", *args)
+    return work
+
+
+@functools.cache
+def tiny_campaign() -> Path:
+    """The tiny campaign, run once per test session (shared by several test modules)."""
+    return run_campaign("tiny", TINY)
+
+
+def tiny(**changes) -> dict:
+    out = copy.deepcopy(TINY)
+    out.update(changes)
+    return out
+
+
+def read_dataset(out: Path) -> dict[str, pd.DataFrame]:
+    """cases, spans and histories of a campaign folder, in a canonical row order."""
+    cases = pd.read_parquet(out / "cases.parquet")
+    spans = pd.read_parquet(out / "spans.parquet")
+    hist = pd.read_parquet(out / "histories")
+    hist["n_spans"] = hist["n_spans"].astype("int64")
+    hist = hist.sort_values(["case_id", "t"], kind="stable").reset_index(drop=True)
+    return {"cases": cases, "spans": spans, "histories": hist}
+
+
+# --- a minimal Chrome DevTools protocol client over a websocket (standard library only) ---
+
+def chromium_exe() -> str | None:
+    for name in ("chromium", "chromium-browser", "google-chrome", "chrome"):
+        found = shutil.which(name)
+        if found:
+            return found
+    return None
+
+
+class DevTools:
+    """One websocket connection to a page target of a headless chromium."""
+
+    def __init__(self, ws_url: str, timeout: float = 30.0):
+        rest = ws_url.split("://", 1)[1]
+        hostport, path = rest.split("/", 1)
+        host, port = hostport.split(":")
+        self.sock = socket.create_connection((host, int(port)), timeout=timeout)
+        key = base64.b64encode(os.urandom(16)).decode()
+        self.sock.sendall((f"GET /{path} HTTP/1.1\r\nHost: {hostport}\r\nUpgrade: websocket\r\n"
+                           f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\n"
+                           "Sec-WebSocket-Version: 13\r\n\r\n").encode())
+        reply = b""
+        while b"\r\n\r\n" not in reply:
+            reply += self.sock.recv(4096)
+        if b" 101 " not in reply.split(b"\r\n", 1)[0]:
+            raise RuntimeError(f"websocket handshake failed: {reply[:200]!r}")
+        self._buffer = reply.split(b"\r\n\r\n", 1)[1]
+        self._id = 0
+        self.events: list[dict] = []
+
+    def _recv_exact(self, n: int) -> bytes:
+        while len(self._buffer) < n:
+            chunk = self.sock.recv(1 << 16)
+            if not chunk:
+                raise ConnectionError("devtools socket closed")
+            self._buffer += chunk
+        out, self._buffer = self._buffer[:n], self._buffer[n:]
+        return out
+
+    def _send(self, text: str) -> None:
+        data = text.encode()
+        header = bytes([0x81])
+        n = len(data)
+        if n < 126:
+            header += bytes([0x80 | n])
+        elif n < 1 << 16:
+            header += bytes([0x80 | 126]) + struct.pack(">H", n)
+        else:
+            header += bytes([0x80 | 127]) + struct.pack(">Q", n)
+        mask = os.urandom(4)
+        self.sock.sendall(header + mask + bytes(b ^ mask[i % 4] for i, b in enumerate(data)))
+
+    def _recv_message(self) -> dict:
+        payload = b""
+        while True:
+            b0, b1 = self._recv_exact(2)
+            n = b1 & 0x7F
+            if n == 126:
+                n = struct.unpack(">H", self._recv_exact(2))[0]
+            elif n == 127:
+                n = struct.unpack(">Q", self._recv_exact(8))[0]
+            payload += self._recv_exact(n)
+            if b0 & 0x80:
+                return json.loads(payload.decode())
+
+    def call(self, method: str, **params) -> dict:
+        self._id += 1
+        self._send(json.dumps({"id": self._id, "method": method, "params": params}))
+        while True:
+            msg = self._recv_message()
+            if msg.get("id") == self._id:
+                if "error" in msg:
+                    raise RuntimeError(f"{method}: {msg['error']}")
+                return msg.get("result", {})
+            self.events.append(msg)
+
+    def wait_for(self, method: str, timeout: float = 30.0) -> dict:
+        end = time.monotonic() + timeout
+        for ev in self.events:
+            if ev.get("method") == method:
+                return ev
+        while time.monotonic() < end:
+            msg = self._recv_message()
+            self.events.append(msg)
+            if msg.get("method") == method:
+                return msg
+        raise TimeoutError(method)
+
+    def close(self) -> None:
+        self.sock.close()
+
+
+def start_chromium(exe: str, profile_dir: Path) -> tuple[subprocess.Popen, str]:
+    """Start headless chromium with a DevTools port; ``(process, browser websocket url)``."""
+    proc = subprocess.Popen(
+        [exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         f"--user-data-dir={profile_dir}", "--remote-debugging-port=0",
+         "--window-size=1280,2000", "about:blank"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    port_file = profile_dir / "DevToolsActivePort"
+    end = time.monotonic() + 60
+    while time.monotonic() < end:
+        if port_file.exists():
+            lines = port_file.read_text().split()
+            if len(lines) >= 2:
+                return proc, f"ws://127.0.0.1:{lines[0]}{lines[1]}"
+        if proc.poll() is not None:
+            raise RuntimeError(f"chromium exited: {proc.stderr.read()[-2000:]}")
+        time.sleep(0.1)
+    proc.kill()
+    raise TimeoutError("chromium did not open its DevTools port")
