@@ -21,10 +21,11 @@ GUIDEWAY_KEYS = ("layout", "span_length", "n_spans", "EI", "EA", "mass_per_lengt
 PARAMETER_COLUMNS = ("motion", "entry_speed", *VEHICLE_KEYS, *GUIDEWAY_KEYS)
 MAX_CASES = 100_000
 
-# Wall time of a case ~ its number of time steps ~ simulated time x elements; a case costs
-# about SECONDS_PER_SPAN_TRAVERSE x (L / v0) x n_spans, plus a fixed start-up per batch.
-SECONDS_PER_SPAN_TRAVERSE = 2.0
-BATCH_STARTUP_S = 60.0
+# Measured on one core: about 0.1 s per span with 16 elements per span, nearly independent of
+# the speed (the time step follows the passage over an element at high speed and the axial
+# period at low speed). A batch job adds a fixed start-up (interpreter, imports, cache load).
+SECONDS_PER_SPAN = 0.1
+BATCH_STARTUP_S = 30.0
 
 
 def case_table(config: dict) -> pd.DataFrame:
@@ -60,10 +61,9 @@ def build_inputs(case: dict):
     return guideway, vehicle
 
 
-def estimated_cost_s(cases: pd.DataFrame) -> pd.Series:
-    """Estimated wall time of each case (s): proportional to the simulated traverse time."""
-    return SECONDS_PER_SPAN_TRAVERSE * cases["n_spans"] * cases["span_length"] \
-        / cases["entry_speed"]
+def estimated_cost_s(cases: pd.DataFrame, elements_per_span: int = 16) -> pd.Series:
+    """Estimated wall time of each case (s): proportional to the number of elements."""
+    return SECONDS_PER_SPAN * cases["n_spans"].astype(float) * elements_per_span / 16
 
 
 def assign_batches(cases: pd.DataFrame, batch_size: int) -> pd.Series:
