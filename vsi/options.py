@@ -25,7 +25,8 @@ class SolverOptions:
         resolved. The integrator is unconditionally stable and conserves energy at any step,
         so ``dt`` is an accuracy choice only.
     steps_per_period, steps_per_element : float
-        The two resolutions of the default ``dt`` (defaults 64 and 16).
+        The two resolutions of the default ``dt`` (defaults 64 and 128; with 16 elements per
+        span they put the paper's velocity drops within 0.5 % of their converged values).
     contact : {"linear", "second_order"}
         Contact functions: the paper's linearised (20), or with the second-order terms of (22).
     t_max : float or None
@@ -48,7 +49,7 @@ class SolverOptions:
     elements_per_span: int = 16
     dt: float | None = None
     steps_per_period: float = 64.0
-    steps_per_element: float = 16.0
+    steps_per_element: float = 128.0
     contact: str = "linear"
     t_max: float | None = None
     time_limit_factor: float = 10.0

@@ -17,7 +17,7 @@ UNITS = {
     "kinetic_vehicle": "J", "kinetic_structure": "J", "strain_energy": "J",
     "energy_structure": "J", "work_external": "J", "drive_work": "J",
     "drive_impulse_work": "J", "dissipated_energy": "J", "impact_energy_loss": "J",
-    "jump_work": "J", "energy_residual": "1", "constraint_drift": "m/s",
+    "jump_work": "J", "energy_residual": "1", "numerical_dissipation": "J", "constraint_drift": "m/s",
     "newton_iterations": "1",
     "entry_speed": "m/s", "exit_speed": "m/s", "velocity_ratio_exit": "1",
     "velocity_drop_pct": "%", "min_speed": "m/s", "max_speed": "m/s", "traverse_time": "s",

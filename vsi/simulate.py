@@ -184,6 +184,16 @@ def _node_values(mid: np.ndarray) -> np.ndarray:
         return np.where(count > 0, total / np.maximum(count, 1), np.nan)
 
 
+def _acceleration(t: np.ndarray, v_mid: np.ndarray) -> np.ndarray:
+    """``Yddot`` at the nodes from the midpoint velocities ``dY/dt`` of the steps around them."""
+    dt = np.diff(t, prepend=np.nan)
+    t_mid = t - 0.5 * dt
+    a = np.full_like(t, np.nan)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        a[:-1] = (v_mid[1:] - v_mid[:-1]) / (t_mid[1:] - t_mid[:-1])
+    return a
+
+
 def _history(h: np.ndarray, vehicle: Vehicle, v0: float) -> pd.DataFrame:
     c = core
     E0 = vehicle.entry_kinetic_energy(v0)
@@ -192,7 +202,7 @@ def _history(h: np.ndarray, vehicle: Vehicle, v0: float) -> pd.DataFrame:
                - h[:, c.H_WIMP] + h[:, c.H_DISS] + h[:, c.H_IMPACT] - E0)
     return pd.DataFrame({
         "t": h[:, c.H_T], "Y": h[:, c.H_Y], "Ydot": h[:, c.H_YDOT],
-        "Yddot": _node_values(h[:, c.H_YDDOT]), "span": h[:, c.H_SPAN].astype(np.int64),
+        "Yddot": _acceleration(h[:, c.H_T], h[:, c.H_YDDOT]), "span": h[:, c.H_SPAN].astype(np.int64),
         "u2_contact": h[:, c.H_U2C], "u1_contact": h[:, c.H_U1C],
         "contact_force_x": _node_values(h[:, c.H_FC1]),
         "contact_force_y": _node_values(h[:, c.H_FC2]),
@@ -202,7 +212,8 @@ def _history(h: np.ndarray, vehicle: Vehicle, v0: float) -> pd.DataFrame:
         "drive_force": _node_values(h[:, c.H_P]), "drive_work": h[:, c.H_WDRV],
         "drive_impulse_work": h[:, c.H_WIMP], "dissipated_energy": h[:, c.H_DISS],
         "impact_energy_loss": h[:, c.H_IMPACT], "jump_work": h[:, c.H_JUMP],
-        "energy_residual": balance, "constraint_drift": h[:, c.H_DRIFT],
+        "energy_residual": balance, "numerical_dissipation": h[:, c.H_NUMDISS],
+        "constraint_drift": h[:, c.H_DRIFT],
         "newton_iterations": h[:, c.H_ITER].astype(np.int64),
     })
 
@@ -216,7 +227,8 @@ def _summary(status, info, hist, span_speed, span_min_u2, vehicle, v0, scale, st
     e_struct = float(info[c.I_E_STRUCT]) if exited else math.nan
     ke0 = vehicle.entry_kinetic_energy(v0)
     max_defl = -float(info[c.I_MIN_U2])
-    ratio_ok = vehicle.force_y != 0.0 and np.isfinite(info[c.I_MAX_FC])
+    ratio = hist["contact_force_y"] / vehicle.force_y if vehicle.force_y != 0.0 else None
+    ratio_ok = ratio is not None and ratio.notna().any()
     return {
         "status": status,
         "entry_speed": v0,
@@ -238,13 +250,14 @@ def _summary(status, info, hist, span_speed, span_min_u2, vehicle, v0, scale, st
         "energy_residual": float(np.abs(hist["energy_residual"]).max()),
         "energy_scale": scale,
         "constraint_drift": float(hist["constraint_drift"].max()),
+        "numerical_dissipation": float(hist["numerical_dissipation"].iloc[-1]),
         "max_deflection": max_defl,
         "static_max_deflection": static_max,
         "daf": max_defl / static_max if static_max > 0 else math.nan,
         "f1_hz": f1,
         "speed_parameter": v0 / (2.0 * f1 * guideway.spans[0]),
-        "max_contact_force_ratio": float(info[c.I_MAX_FC]) if ratio_ok else math.nan,
-        "min_contact_force_ratio": float(info[c.I_MIN_FC]) if ratio_ok else math.nan,
+        "max_contact_force_ratio": float(ratio.max()) if ratio_ok else math.nan,
+        "min_contact_force_ratio": float(ratio.min()) if ratio_ok else math.nan,
         "contact_lost": bool(info[c.I_LOST] > 0.5),
         "contact_lost_at": float(info[c.I_LOST_AT]) if info[c.I_LOST] > 0.5 else None,
         "n_steps": int((hist["newton_iterations"] > 0).sum()),

@@ -39,7 +39,7 @@ RUNNING, EXITED, STALLED, DIVERGED, TIME_LIMIT, CONTACT_LOST = 0, 1, 2, 3, 4, 5
 # history columns written by the kernel
 (H_T, H_Y, H_YDOT, H_SPAN, H_U1C, H_U2C, H_MID, H_KV, H_KB, H_UB, H_WEXT, H_WDRV, H_WIMP,
  H_DISS, H_IMPACT, H_JUMP, H_FC1, H_FC2, H_YDDOT, H_P, H_Y1, H_Y2, H_DRIFT, H_ITER,
- N_HIST) = range(25)
+ H_NUMDISS, N_HIST) = range(26)
 
 # vehicle parameter vector
 V_M, V_IY, V_TR, V_RBAR, V_F1, V_F2, V_ALPHA, V_BETA, V_SO, V_WHEEL, N_VEH = range(11)
@@ -129,7 +129,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
     y1, y2 = Y + g1, Rbar + g2
     y1_ref, y2_ref = y1, y2
     vy1, vy2 = v0, 0.0  # the beam is at rest: ydot = (Ydot, 0)
-    Wext = Wdrv = Wimp = Diss = Impact = Wjump = 0.0
+    Wext = Wdrv = Wimp = Diss = Impact = Wjump = Numdiss = Wnum = 0.0
 
     # work vectors
     dq = np.zeros(n)
@@ -163,7 +163,6 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
     min_u2 = 0.0
     status = RUNNING
     lost, lost_at, first_loss_t = False, np.nan, np.nan
-    max_fc, min_fc = -np.inf, np.inf
     fail_t = np.nan
     steps = 0
     dt = dt_nom
@@ -172,23 +171,21 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
         if steps >= max_steps or t >= t_max - 1e-12 * dt_nom:
             status = TIME_LIMIT
             break
-        landing = False
         target = span_end[s]
         dt = min(dt_nom, t_max - t)
-        if prescribed and Y + v0 * dt >= target:
-            dt = (target - Y) / v0
-            landing = True
-        # Newton solve of the step; under free motion a step past the span end is repeated
-        # with a regula-falsi-corrected dt until it lands on the end (a change of kinematics)
+        speed = v0 if prescribed else vY
+        # land exactly on the span end with a step of 0.5 to 1.5 nominal steps: a change of
+        # kinematics must sit on a step boundary, and a tiny step would amplify round-off
+        landing = Y + 1.5 * speed * dt >= target
+        if landing:
+            dt = min((target - Y) / speed, 1.5 * dt_nom) if speed > 0.0 else dt
         ok = False
-        bracket = False
-        dt_a, Y_a, dt_b, Y_b = 0.0, Y, 0.0, Y
-        side = 0
         halvings = 0
         it = 0
         e1 = -1
         lam1 = lam2 = G1Y = G2Y = 0.0
         dY = 0.0
+        dt_prev, Y_prev = 0.0, Y
         for attempt in range(60):
             if dt != dt_fact:
                 for d in range(M_band.shape[0]):
@@ -205,33 +202,34 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
                 q_scale, Y_scale, vals1, F1f, Fb0, Fb1, dq, q1, qbar, bn, tmp, rq, c1, c2,
                 J1q, J2q, U1, U2, fY, eY, Z1, Z2, wf, z)
             if not conv:
-                if bracket or landing or halvings >= 6:
+                if halvings >= 6:
                     break
                 halvings += 1  # a hard step: retry it with half the step size
                 dt *= 0.5
+                landing = False
                 continue
             Yn = Y + dY
-            if prescribed or landing or (not bracket and Yn <= target):
-                ok = True
-                break
+            if prescribed or not landing:
+                if Yn <= target or prescribed:
+                    ok = True
+                    break
+                landing = True  # an unexpected overshoot: locate the span end instead
             if abs(Yn - target) <= 1e-11 * Y_scale:
                 ok = True
-                landing = True
                 break
-            if not bracket:
-                bracket = True
-                dt_a, Y_a, dt_b, Y_b = 0.0, Y, dt, Yn
-            elif Yn > target:
-                dt_b, Y_b = dt, Yn
-                if side == 1:
-                    Y_a = target - 0.5 * (target - Y_a)  # Illinois: avoid a stuck end
-                side = 1
-            else:
-                dt_a, Y_a = dt, Yn
-                if side == -1:
-                    Y_b = target + 0.5 * (Y_b - target)
-                side = -1
-            dt = dt_a + (dt_b - dt_a) * (target - Y_a) / (Y_b - Y_a)
+            # secant on dt for Y(t + dt) = target (Y is smooth and nearly linear in dt)
+            slope = (Yn - Y_prev) / (dt - dt_prev)
+            dt_prev, Y_prev = dt, Yn
+            if not slope > 0.0:
+                break
+            dt = dt + (target - Yn) / slope
+            if not dt > 0.0:
+                break
+        if not ok:
+            status = DIVERGED
+            fail_t = t
+            break
+
         # accept the step
         Y1 = Y + dY
         g1, g2 = contact_position(F1f, alpha, beta, Rbar, so)
@@ -239,7 +237,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
         vy1 = 2.0 * (y1n - y1) / dt - vy1
         vy2 = 2.0 * (y2n - y2) / dt - vy2
         vY_new = v0 if prescribed else 2.0 * dY / dt - vY
-        Yddot = (vY_new - vY) / dt
+        Yddot = dY / dt  # midpoint velocity, differentiated below
         P = 0.0
         if prescribed:
             P = G1Y * lam1 + G2Y * lam2 - TR
@@ -251,33 +249,39 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
             vq[i] = 2.0 * dq[i] / dt - vq[i]
             q[i] = q1[i]
         y1, y2 = y1n, y2n
+        vY_mid_prev = Yddot
         Y, vY, t = Y1, vY_new, t + dt
         steps += 1
         for f in range(6):
             F0[f] = F1f[f]
         vals0[:, :] = vals1
         e0 = e1
-
-        fc2 = -lam2
-        if F2 != 0.0:
-            ratio = fc2 / F2
-            max_fc = max(max_fc, ratio)
-            min_fc = min(min_fc, ratio)
-            if is_wheel and ratio < 0.0 and not lost:
-                lost = True
-                lost_at = Y - 0.5 * dY
-                first_loss_t = t - 0.5 * dt
+        # the midpoint rule leaves the node velocities off the velocity constraint by
+        # O(dt^2) (an alternating error); project them back, D-orthogonally, every step.
+        # The energy this removes is not booked: it is what energy_residual reports.
         J1Y, J2Y = contact_jacobian(F0, vals0, e0, el_dofs, alpha, beta, Rbar, so, J1q, J2q)
         drift = max(abs(vy1 - J1Y * vY - J1q @ vq), abs(vy2 - J2Y * vY - J2q @ vq))
+        vY, vy1, vy2, loss, drive = _project(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q,
+                                             prescribed, v0, M, Iy, M_band, LM, rq, U1, U2,
+                                             fY, Z1, Z2, wf, z, tmp)
+        Numdiss += loss
+        Wnum += drive
+
+        fc2 = -lam2
+        if F2 != 0.0 and is_wheel and fc2 / F2 < 0.0 and not lost:
+            lost = True
+            lost_at = Y - 0.5 * dY
+            first_loss_t = t - 0.5 * dt
         hist, nrow = _push(hist, nrow)
         _record(hist, nrow - 1, t, Y, vY, s, F0, q, vq, M_band, K_band, el_dofs, e_mid,
-                        H_mid, M, Iy, vy1, vy2, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2,
-                        drift)
+                H_mid, M, Iy, vy1, vy2, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1, y2,
+                drift)
         hist[nrow - 1, H_FC1] = -lam1
         hist[nrow - 1, H_FC2] = fc2
-        hist[nrow - 1, H_YDDOT] = Yddot
+        hist[nrow - 1, H_YDDOT] = vY_mid_prev
         hist[nrow - 1, H_P] = P if prescribed else np.nan
         hist[nrow - 1, H_ITER] = it
+        hist[nrow - 1, H_NUMDISS] = Numdiss
         min_u2 = min(min_u2, _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, F0[3], s))
         if not (np.isfinite(Y) and np.isfinite(vY) and np.isfinite(q).all()):
             status = DIVERGED
@@ -298,45 +302,10 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
             field_values(vals0, e0, el_dofs, q, F0)
             J1Y, J2Y = contact_jacobian(F0, vals0, e0, el_dofs, alpha, beta, Rbar, so,
                                         J1q, J2q)
-            vY_old, vy1_old, vy2_old = vY, vy1, vy2
-            for i in range(n):
-                tmp[i] = vq[i]  # keep the velocity before the impact
-            band_matvec(M_band, vq, rq)
-            for i in range(n):
-                rq[i] += M * (J1q[i] * vy1 + J2q[i] * vy2)
-                U1[i] = M * J1q[i]
-                U2[i] = M * J2q[i]
-                fY[i] = M * (J1q[i] * J1Y + J2q[i] * J2Y)
-            if prescribed:
-                for i in range(n):
-                    rq[i] -= fY[i] * v0
-                bordered_solve(LM, M > 0.0, U1, U2, J1q, J2q, Z1, Z2, fY, fY, 0.0, 0.0,
-                               rq, z, wf, False)
-                vY = v0
-            else:
-                aY = Iy + M * (J1Y * J1Y + J2Y * J2Y)
-                b1 = Iy * vY + M * (J1Y * vy1 + J2Y * vy2)
-                vY = bordered_solve(LM, M > 0.0, U1, U2, J1q, J2q, Z1, Z2, fY, fY, aY, b1,
-                                    rq, z, wf, True)
-            for i in range(n):
-                vq[i] = z[i]
-            vy1 = J1Y * vY + J1q @ vq
-            vy2 = J2Y * vY + J2q @ vq
-            for i in range(n):
-                tmp[i] -= vq[i]
-            carnot = 0.5 * (M * ((vy1 - vy1_old)**2 + (vy2 - vy2_old)**2)
-                            + Iy * (vY - vY_old)**2 + band_quadratic(M_band, tmp))
-            if prescribed:
-                # the drive's impulse keeps Ydot: its work closes the kinetic-energy change
-                kin_new = 0.5 * (M * (vy1**2 + vy2**2) + Iy * vY**2)
-                kin_old = 0.5 * (M * (vy1_old**2 + vy2_old**2) + Iy * vY_old**2)
-                band_matvec(M_band, vq, wf)
-                kb_new = 0.5 * (vq @ wf)
-                for i in range(n):
-                    tmp[i] = tmp[i] + vq[i]
-                band_matvec(M_band, tmp, wf)
-                kb_old = 0.5 * (tmp @ wf)
-                Wimp += kin_new + kb_new - kin_old - kb_old + carnot
+            vY, vy1, vy2, carnot, drive = _project(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q,
+                                                   prescribed, v0, M, Iy, M_band, LM, rq,
+                                                   U1, U2, fY, Z1, Z2, wf, z, tmp)
+            Wimp += drive
             Impact += carnot
             span_impact[s] = carnot
             g1, g2 = contact_position(F0, alpha, beta, Rbar, so)
@@ -350,7 +319,9 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
             s = s_new
             hist, nrow = _push(hist, nrow)
             _record(hist, nrow - 1, t, Y, vY, s, F0, q, vq, M_band, K_band, el_dofs, e_mid,
-                    H_mid, M, Iy, vy1, vy2, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, 0.0)
+                    H_mid, M, Iy, vy1, vy2, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1,
+                    y2, 0.0)
+            hist[nrow - 1, H_NUMDISS] = Numdiss
             if s == n_spans:
                 status = EXITED
                 info[I_EXIT_SPEED] = span_speed[n_spans - 1]
@@ -365,8 +336,6 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
     info[I_FIRST_LOSS_T] = first_loss_t
     info[I_MIN_U2] = min_u2
     info[I_FAIL_T] = fail_t
-    info[I_MAX_FC] = max_fc
-    info[I_MIN_FC] = min_fc
     return hist, info, span_speed, span_energy, span_min_u2, span_impact
 
 
@@ -453,6 +422,52 @@ def _newton(dt, Y, vY, q, vq, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0
 
 
 @jit
+def _project(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q, prescribed, v0, M, Iy, M_band, LM, rq,
+             U1, U2, fY, Z1, Z2, wf, z, dv):
+    """D-orthogonal projection of the velocities onto those the kinematics ``J`` allows.
+
+    Solves ``M_J x_dot+ = W^T D w-`` (formulation note, Sec. 3) with
+    ``M_J = M J1^T J1 + M J2^T J2 + diag(Iy, M_b)``; under prescribed motion ``Ydot`` stays
+    ``v0`` and only ``qdot`` is projected. ``vq`` is updated in place. Returns
+    ``(vY, vy1, vy2, carnot, drive)``: the Carnot loss ``1/2 |w+ - w-|_D^2 >= 0`` and the work
+    of the drive's impulse (prescribed motion; zero otherwise).
+    """
+    n = vq.shape[0]
+    band_matvec(M_band, vq, rq)
+    for i in range(n):
+        dv[i] = vq[i]
+        rq[i] += M * (J1q[i] * vy1 + J2q[i] * vy2)
+        U1[i] = M * J1q[i]
+        U2[i] = M * J2q[i]
+        fY[i] = M * (J1q[i] * J1Y + J2q[i] * J2Y)
+    if prescribed:
+        for i in range(n):
+            rq[i] -= fY[i] * v0
+        bordered_solve(LM, M > 0.0, U1, U2, J1q, J2q, Z1, Z2, fY, fY, 0.0, 0.0, rq, z, wf,
+                       False)
+        vYn = v0
+    else:
+        aY = Iy + M * (J1Y * J1Y + J2Y * J2Y)
+        b1 = Iy * vY + M * (J1Y * vy1 + J2Y * vy2)
+        vYn = bordered_solve(LM, M > 0.0, U1, U2, J1q, J2q, Z1, Z2, fY, fY, aY, b1, rq, z,
+                             wf, True)
+    for i in range(n):
+        vq[i] = z[i]
+        dv[i] -= z[i]  # old minus new
+    vy1n = J1Y * vYn + J1q @ vq
+    vy2n = J2Y * vYn + J2q @ vq
+    band_matvec(M_band, dv, wf)
+    dKb = -(vq @ wf) - 0.5 * (dv @ wf)  # 1/2 vq+ M vq+ - 1/2 vq- M vq-
+    carnot = 0.5 * (M * ((vy1n - vy1)**2 + (vy2n - vy2)**2) + Iy * (vYn - vY)**2
+                    + (dv @ wf))
+    drive = 0.0
+    if prescribed:
+        dKv = 0.5 * (M * (vy1n**2 + vy2n**2 - vy1**2 - vy2**2) + Iy * (vYn**2 - vY**2))
+        drive = dKv + dKb + carnot
+    return vYn, vy1n, vy2n, carnot, drive
+
+
+@jit
 def _push(hist, nrow):
     # append a row, doubling the buffer when full
     if nrow >= hist.shape[0]:
@@ -496,6 +511,7 @@ def _record(hist, r, t, Y, vY, s, F, q, vq, M_band, K_band, el_dofs, e_mid, H_mi
     row[H_Y1] = y1
     row[H_Y2] = y2
     row[H_DRIFT] = drift
+    row[H_NUMDISS] = 0.0
 
 
 @jit
