@@ -205,13 +205,16 @@ class DevTools:
 
 
 def start_chromium(exe: str, profile_dir: Path) -> tuple[subprocess.Popen, str]:
-    """Start headless chromium with a DevTools port; ``(process, browser websocket url)``."""
+    """Start headless chromium with a DevTools port; ``(process, browser websocket url)``.
+    Its output goes to ``chromium.log`` next to the profile; stop it with ``stop_chromium``."""
+    log = open(profile_dir.parent / f"{profile_dir.name}-chromium.log", "w")
     proc = subprocess.Popen(
         [exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
          f"--user-data-dir={profile_dir}", "--remote-debugging-port=0",
          "--window-size=1280,2000", "about:blank"],
-        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+        stdout=log, stderr=log, start_new_session=True)
+    proc.log_file = log
     port_file = profile_dir / "DevToolsActivePort"
     end = time.monotonic() + 60
     while time.monotonic() < end:
@@ -220,7 +223,19 @@ def start_chromium(exe: str, profile_dir: Path) -> tuple[subprocess.Popen, str]:
             if len(lines) >= 2:
                 return proc, f"ws://127.0.0.1:{lines[0]}{lines[1]}"
         if proc.poll() is not None:
-            raise RuntimeError(f"chromium exited: {proc.stderr.read()[-2000:]}")
+            log.close()
+            raise RuntimeError("chromium exited: "
+                               + Path(log.name).read_text(errors="replace")[-2000:])
         time.sleep(0.1)
-    proc.kill()
+    stop_chromium(proc)
     raise TimeoutError("chromium did not open its DevTools port")
+
+
+def stop_chromium(proc: subprocess.Popen) -> None:
+    """Kill the browser started by ``start_chromium`` (its whole process group)."""
+    try:
+        os.killpg(proc.pid, 9)
+    except ProcessLookupError:
+        pass
+    proc.wait(timeout=30)
+    proc.log_file.close()
