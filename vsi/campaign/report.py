@@ -14,6 +14,16 @@ import pandas as pd
 from ..io import write_text_atomic
 from .figures import TITLES
 
+
+def read_captions(folder: str | Path) -> dict[str, str]:
+    """Figure captions from ``<name>.rst`` files (the ``snakemake --report`` captions), as
+    plain text."""
+    out = {}
+    for path in Path(folder).glob("*.rst"):
+        text = " ".join(path.read_text(encoding="utf-8").split())
+        out[path.stem] = text.replace("``", "")
+    return out
+
 FAILED = ("diverged", "time_limit", "error")
 
 
@@ -42,14 +52,16 @@ figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #ddd
 figcaption { font-size: 0.9em; color: #444; }
 table { border-collapse: collapse; font-size: 0.8em; }
 th, td { border: 1px solid #ccc; padding: 0.2em 0.4em; text-align: right; }
-td.text { text-align: left; } tr.flagged { background: #fde8e8; }
+td.text { text-align: left; } td.message { text-align: left; min-width: 28em; }
+tr.flagged { background: #fde8e8; }
 code { background: #f4f4f4; padding: 0 0.2em; }
 """
 
 
 def write_report(cases_path: str, figure_paths: list[str], out_path: str, config: dict,
-                 config_hash: str) -> None:
-    """Write the HTML report of a campaign to ``out_path`` (atomically)."""
+                 config_hash: str, captions: dict[str, str] | None = None) -> None:
+    """Write the HTML report of a campaign to ``out_path`` (atomically); ``captions`` maps a
+    figure name to its caption (default: its title)."""
     import vsi
 
     cases = pd.read_parquet(cases_path)
@@ -77,7 +89,8 @@ def write_report(cases_path: str, figure_paths: list[str], out_path: str, config
         data = base64.b64encode(Path(path).read_bytes()).decode("ascii")
         parts.append(f'<figure id="fig-{name}"><img alt="{html.escape(TITLES[name])}" '
                      f'src="data:image/png;base64,{data}">'
-                     f"<figcaption>{html.escape(TITLES[name])}</figcaption></figure>")
+                     f"<figcaption><b>{html.escape(TITLES[name])}.</b> "
+                     f"{html.escape((captions or {}).get(name, ''))}</figcaption></figure>")
     parts.append(_table(cases, f, config))
     parts.append("</body></html>")
     write_text_atomic("\n".join(parts) + "\n", out_path)
@@ -97,7 +110,7 @@ def _table(cases: pd.DataFrame, f: pd.DataFrame, config: dict) -> str:
         cells = "".join(f'<td class="text">{_fmt(case[c])}</td>' if c in ("case_id", "status")
                         else f"<td>{_fmt(case[c])}</td>" for c in cols)
         cells += "".join(f"<td>{'yes' if f.loc[i, k] else ''}</td>" for k in flag_names)
-        cells += f'<td class="text">{html.escape(str(case["message"]))}</td>'
+        cells += f'<td class="message">{html.escape(str(case["message"]))}</td>'
         rows.append(f'<tr class="{"flagged" if flagged else ""}">{cells}</tr>')
     return (f'<h2>All cases</h2><p>Flagged rows are shaded.</p><table id="cases">'
             f"<thead><tr>{head}</tr></thead><tbody>{''.join(rows)}</tbody></table>")

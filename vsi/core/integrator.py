@@ -256,16 +256,19 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
             F0[f] = F1f[f]
         vals0[:, :] = vals1
         e0 = e1
-        # the midpoint rule leaves the node velocities off the velocity constraint by
-        # O(dt^2) (an alternating error); project them back, D-orthogonally, every step.
-        # The energy this removes is not booked: it is what energy_residual reports.
+        # the midpoint rule leaves the node velocities off the velocity constraint by an
+        # alternating O(dt^2) error (the state stays second-order accurate and the energy
+        # exact); it is measured here and removed only where the kinematics change
         J1Y, J2Y = contact_jacobian(F0, vals0, e0, el_dofs, alpha, beta, Rbar, so, J1q, J2q)
         drift = max(abs(vy1 - J1Y * vY - J1q @ vq), abs(vy2 - J2Y * vY - J2q @ vq))
-        vY, vy1, vy2, loss, drive = _project(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q,
-                                             prescribed, v0, M, Iy, M_band, LM, rq, U1, U2,
-                                             fY, Z1, Z2, wf, z, tmp)
-        Numdiss += loss
-        Wnum += drive
+        if landing:
+            # at a span end, first make the velocities consistent with the kinematics they
+            # leave; this O(dt^2) correction is numerical, not booked: energy_residual shows it
+            vY, vy1, vy2, loss, drive = _project(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q,
+                                                 prescribed, v0, M, Iy, M_band, LM, rq, U1,
+                                                 U2, fY, Z1, Z2, wf, z, tmp)
+            Numdiss += loss
+            Wnum += drive
 
         fc2 = -lam2
         if F2 != 0.0 and is_wheel and fc2 / F2 < 0.0 and not lost:
