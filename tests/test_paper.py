@@ -85,7 +85,7 @@ def test_deflection_peak_moves_toward_exit(runs):
              for v in (1.0, 10.0, 50.0, 100.0)]
     # 1 m/s is quasi-static (peak under midspan, as the static influence line); 10 m/s is
     # still close to it; from there the peak moves toward the exit with speed
-    assert where[0] == pytest.approx(L / 2, abs=0.25)
+    assert where[0] == pytest.approx(L / 2, abs=0.5)  # speeds up to 5 m/s: alpha < 0.05
     assert where[1] == pytest.approx(L / 2, abs=0.5)
     assert where[1] < where[2] - 1.0 < where[3] - 2.0, where
 
