@@ -66,7 +66,8 @@ def modal_midpoint(v, n_steps, n_modes):
     shape = np.sin(j * np.pi / 2.0)
     out = np.zeros(n_steps + 1)
     for n in range(n_steps):
-        f = 0.5 * F * (np.sin(j * np.pi * v * n * dt / L) + np.sin(j * np.pi * v * (n + 1) * dt / L))
+        k = j * np.pi * v * dt / L
+        f = 0.5 * F * (np.sin(k * n) + np.sin(k * (n + 1)))
         # q1 - q0 = a (p0 + p1),  p1 - p0 = -a w^2 (q0 + q1) + dt f
         rq, rp = q + a * p, p - a * w2 * q + dt * f
         q = (rq + a * rp) / (1.0 + a * a * w2)
