@@ -247,8 +247,8 @@ def test_long_chain_loses_speed_span_after_span():
     assert r.success, r.message
     speeds = np.array(r.summary["span_exit_speeds"])
     drops = -np.diff(np.concatenate([[v0], speeds]))
-    # Observed 0.35 to 0.67 m/s per span (0.66 on the first, which starts at rest like all
-    # the others but is entered from the smooth approach): every span takes a bite.
+    # Observed 0.39 to 0.66 m/s per span (the largest on the first): every span takes a
+    # bite, and the bounds leave a factor ~2 either way for the mesh and the step.
     assert np.all(drops > 0.2) and np.all(drops < 1.0), drops
     cumulative = r.spans["cumulative_velocity_drop_pct"].to_numpy()
     assert np.all(np.diff(cumulative) > 0.0)
