@@ -6,6 +6,7 @@ from __future__ import annotations
 import atexit
 import base64
 import copy
+import re
 import functools
 import json
 import os
@@ -239,3 +240,80 @@ def stop_chromium(proc: subprocess.Popen) -> None:
         pass
     proc.wait(timeout=30)
     proc.log_file.close()
+
+
+def report_table(path: Path) -> list[dict]:
+    """Rows of the report's table of cases: ``{header: text, ..., "_class": row class}``."""
+    from html.parser import HTMLParser
+
+    class Table(HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.inside, self.headers, self.rows, self.cell = False, [], [], None
+
+        def handle_starttag(self, tag, attrs):
+            attrs = dict(attrs)
+            if tag == "table" and attrs.get("id") == "cases":
+                self.inside = True
+            elif self.inside and tag == "tr":
+                self.rows.append({"_class": attrs.get("class") or "", "_cells": []})
+            elif self.inside and tag in ("td", "th"):
+                self.cell = ""
+
+        def handle_data(self, data):
+            if self.cell is not None:
+                self.cell += data
+
+        def handle_endtag(self, tag):
+            if self.inside and tag in ("td", "th"):
+                self.rows[-1]["_cells"].append(self.cell.strip())
+                self.cell = None
+            elif tag == "table":
+                self.inside = False
+
+    parser = Table()
+    parser.feed(Path(path).read_text(encoding="utf-8"))
+    header, *body = parser.rows
+    return [{**dict(zip(header["_cells"], r["_cells"])), "_class": r["_class"]} for r in body]
+
+
+def jobs_of(log: str, rule: str) -> dict[str, str]:
+    """``{jobid: batch}`` of the ``rule`` jobs a snakemake log started."""
+    out = {}
+    for block in log.split(f"rule {rule}:")[1:]:
+        block = block.split("\n[")[0]
+        jobid = re.search(r"jobid: (\d+)", block)
+        batch = re.search(r"batch=(\w+)", block)
+        if jobid and batch:
+            out[jobid.group(1)] = batch.group(1)
+    return out
+
+
+def finished_batches(log: str) -> set[str]:
+    """Batches whose ``run_batch`` job the log reports finished."""
+    started = jobs_of(log, "run_batch")
+    done = re.findall(r"Finished jobid: (\d+) \(Rule: run_batch\)", log)
+    return {started[j] for j in done if j in started}
+
+
+def session_alive(sid: int) -> list[int]:
+    """Live (non-zombie) processes of session ``sid``."""
+    alive = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[3]) == sid and fields[0] != "Z":
+            alive.append(int(stat.parent.name))
+    return alive
+
+
+def assert_same_data(a: dict, b: dict) -> None:
+    """Two campaign datasets equal row for row, wall times apart."""
+    from pandas.testing import assert_frame_equal
+
+    assert_frame_equal(a["cases"].drop(columns="wall_time_s"),
+                       b["cases"].drop(columns="wall_time_s"), check_exact=True)
+    assert_frame_equal(a["spans"], b["spans"], check_exact=True)
+    assert_frame_equal(a["histories"], b["histories"], check_exact=True)

@@ -2,6 +2,10 @@
 # finished by running the same command again: incomplete batches are recomputed, finished
 # ones are kept.
 rerun-incomplete: true
+# Snakemake's lock file outlives a killed run and would make the rerun fail until --unlock;
+# the workflow takes a kernel lock on results/<campaign>/.lock instead (common.smk), which
+# the operating system releases when the run ends, however it ends.
+nolock: true
 keep-going: true
 latency-wait: 10
 show-failed-logs: true

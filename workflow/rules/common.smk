@@ -13,6 +13,7 @@ if (ROOT / "vsi" / "__init__.py").exists():
 import vsi
 from vsi.campaign import cases as campaign_cases
 from vsi.campaign import config as campaign_config
+from vsi.campaign import lock as campaign_lock
 
 
 def _user_configs():
@@ -48,6 +49,17 @@ if workflow.is_main_process:
     print(f"vsi campaign {CAMPAIGN!r}: {N_CASES} cases in {len(BATCHES)} batches of up to "
           f"{CONFIG['batch_size']}; about {mb:.1f} MB to write (upper estimate) under {OUT}/",
           file=sys.stderr)
+
+_LOCK = []
+
+
+onstart:
+    # One run per campaign folder; released when this process ends, however it ends.
+    try:
+        _LOCK.append(campaign_lock.hold(OUT))
+    except campaign_lock.CampaignBusy as exc:
+        sys.exit(f"vsi: {exc}")
+
 
 wildcard_constraints:
     campaign=CAMPAIGN,
