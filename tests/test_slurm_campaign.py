@@ -1,0 +1,167 @@
+"""The campaign on a real single-node SLURM cluster (tests/slurm/cluster.py) through
+``snakemake --profile profiles/slurm``: the dataset equals that of the local ``--cores 2``
+run, the kernels compile once per node however many jobs start cold at the same time, and
+a failing case is reported while the rest of the campaign completes.
+
+The cluster is started by a session fixture where Debian's slurmctld, slurmd and munge are
+installed and the tests run as root (``.ci/run`` installs them); elsewhere the tests are
+skipped with the reason. A cluster that is already running in ``$VSI_SLURM_DIR`` is used and
+left running.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from workflow_support import (TINY, PROJECT, copy_workflow, read_dataset, report_table,
+                              snakemake_exe, tiny, tiny_campaign, write_config)
+
+pytestmark = [pytest.mark.slurm, pytest.mark.workflow]
+
+
+def _load_cluster_module():
+    path = Path(__file__).parent / "slurm" / "cluster.py"
+    spec = importlib.util.spec_from_file_location("vsi_test_slurm_cluster", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up here
+    spec.loader.exec_module(module)
+    return module
+
+
+cluster = _load_cluster_module()
+
+# The test node has 2 CPUs; a job that waits longer than this for its turn is stuck.
+TIMEOUT_S = 900
+# Stalls within its first span: a 5e4 N m braking torque against the 3 t wheel at 25 m/s
+# (the same case as tests/test_reliability_failed_cases.py).
+FAILING = tiny(campaign="failing", sweep={"entry_speed": [25.0, 125.0],
+                                          "torque": [0.0, -5.0e4]}, batch_size=1)
+
+
+@pytest.fixture(scope="session")
+def slurm_cluster():
+    reason = cluster.unavailable_reason()
+    if reason:
+        pytest.skip(f"no SLURM cluster can be started here: {reason}")
+    state_dir = cluster.default_state_dir()
+    was_running = all(cluster._running(state_dir.resolve()).values())
+    running = cluster.start(state_dir)
+    yield running
+    if not was_running:
+        cluster.stop(state_dir)
+
+
+@pytest.fixture(scope="session")
+def node_cache(tmp_path_factory):
+    """Root of the node-local numba cache (VSI_NODE_CACHE), cold at the start of the session."""
+    return tmp_path_factory.mktemp("node-local")
+
+
+def slurm_snakemake(cluster_, work: Path, node_cache: Path, *args: str,
+                    check: bool = True) -> subprocess.CompletedProcess:
+    """``snakemake --profile profiles/slurm`` in ``work``, on the test cluster."""
+    env = cluster_.env()
+    env.pop("NUMBA_CACHE_DIR", None)  # the profile's node-local default is under test
+    env["VSI_NODE_CACHE"] = str(node_cache)
+    env["NUMBA_DEBUG_CACHE"] = "1"  # every cache load and save is printed to the job logs
+    cmd = [snakemake_exe(), "--profile", "profiles/slurm", "--configfile", "campaign.yaml",
+           # a few seconds on this idle cluster; 20 s on a shared one
+           "--slurm-init-seconds-before-status-checks", "3",
+           "--slurm-keep-successful-logs", *args]
+    proc = subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True,
+                          timeout=TIMEOUT_S)
+    if check and proc.returncode != 0:
+        logs = "\n".join(f"--- {p.name}\n{p.read_text(errors='replace')[-3000:]}"
+                         for p in sorted((work / ".snakemake" / "slurm_logs").rglob("*.log")))
+        raise AssertionError(f"snakemake on SLURM failed ({proc.returncode}):\n"
+                             f"{proc.stderr[-6000:]}\n{logs}")
+    return proc
+
+
+def slurm_workdir(tmp_path_factory, name: str, config: dict) -> Path:
+    work = copy_workflow(tmp_path_factory.mktemp(f"slurm-{name}"))
+    shutil.copytree(PROJECT / "profiles" / "slurm", work / "profiles" / "slurm")
+    write_config(work / "campaign.yaml", config)
+    return work
+
+
+def job_logs(work: Path) -> dict[str, str]:
+    """The SLURM job logs of a run, by SLURM job id."""
+    return {p.stem: p.read_text(errors="replace")
+            for p in (work / ".snakemake" / "slurm_logs").rglob("*.log")}
+
+
+@pytest.fixture(scope="module")
+def tiny_on_slurm(slurm_cluster, node_cache, tmp_path_factory):
+    """The tiny campaign (2 batches) on the cluster, one SLURM job per batch so that both
+    jobs start at once on a cold node cache."""
+    work = slurm_workdir(tmp_path_factory, "tiny", TINY)
+    proc = slurm_snakemake(slurm_cluster, work, node_cache,
+                           "--group-components", "batches=1")
+    return work, proc
+
+
+def test_slurm_cluster_runs_a_batch_job(slurm_cluster, tmp_path):
+    out = tmp_path / "hostname.out"
+    proc = subprocess.run(["sbatch", "--wait", "--parsable", "-o", str(out), "--wrap",
+                           "hostname -s"], env=slurm_cluster.env(), capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert out.read_text().strip() == slurm_cluster.node
+
+
+def test_slurm_campaign_equals_the_local_run(tiny_on_slurm):
+    work, proc = tiny_on_slurm
+    # the batches ran as SLURM jobs, the cheap rules on the submit host
+    assert len(job_logs(work)) == 2, proc.stderr[-3000:]
+    assert "localrule collect" in proc.stderr and "localrule report" in proc.stderr
+    local = read_dataset(tiny_campaign() / "results" / "tiny")
+    remote = read_dataset(work / "results" / "tiny")
+    for name in ("cases", "spans", "histories"):
+        a, b = local[name], remote[name]
+        if name == "cases":
+            a, b = (df.drop(columns="wall_time_s").sort_values("case_id", ignore_index=True)
+                    for df in (a, b))
+        pd.testing.assert_frame_equal(b, a, check_exact=True, obj=name)
+    assert (work / "results" / "tiny" / "report.html").stat().st_size > 0
+
+
+def test_slurm_jobs_compile_once_per_node(tiny_on_slurm, node_cache):
+    work, _ = tiny_on_slurm
+    caches = list(node_cache.glob("vsi-numba-*/vsi-*"))
+    assert len(caches) == 1 and any(caches[0].rglob("*.nbi")), caches
+    import vsi
+
+    assert caches[0].name == f"vsi-{vsi.__version__}"
+    for batch_log in (work / "results" / "tiny" / "logs" / "run_batch").glob("*.log"):
+        assert f"NUMBA_CACHE_DIR={caches[0]}" in batch_log.read_text()
+    logs = job_logs(work)
+    compiled = [job for job, text in logs.items() if "[cache] data saved" in text]
+    loaded = [job for job, text in logs.items() if "[cache] data loaded" in text]
+    # Both jobs started cold at the same time: one compiled under the lock, the other
+    # waited and loaded what it wrote.
+    assert len(compiled) == 1 and set(loaded) == set(logs) - set(compiled), logs.keys()
+
+
+def test_slurm_failing_case_is_reported_and_the_rest_completes(slurm_cluster, node_cache,
+                                                               tmp_path_factory):
+    work = slurm_workdir(tmp_path_factory, "failing", FAILING)
+    proc = slurm_snakemake(slurm_cluster, work, node_cache)
+    out = work / "results" / "failing"
+    cases = pd.read_parquet(out / "cases.parquet").set_index("case_id")
+    assert len(cases) == 4
+    failed = cases[cases["status"] != "exited"]
+    assert list(zip(failed["entry_speed"], failed["torque"], failed["status"])) == [
+        (25.0, -5.0e4, "stalled")], proc.stderr[-3000:]
+    assert cases.drop(index=failed.index)["exit_speed"].notna().all()
+    rows = {r["case_id"]: r for r in report_table(out / "report.html")}
+    assert set(rows) == set(cases.index)
+    (stalled,) = failed.index
+    assert rows[stalled]["stalled"] == "yes" and "flagged" in rows[stalled]["_class"]
