@@ -47,7 +47,8 @@ def test_batches_cover_every_case_once_and_are_a_function_of_the_config(batch_si
 def test_batches_share_the_expensive_cases():
     cases = case_table(config())
     b = assign_batches(cases, 16)
-    cost = cases["n_spans"]  # the work of a case grows with its number of elements
+    # measured: the work of a case grows with the square of its span count (steps x unknowns)
+    cost = cases["n_spans"] ** 2
     per_batch = cost.groupby(b).sum()
     assert per_batch.max() / per_batch.min() < 1.1
 

@@ -101,8 +101,8 @@ def test_histories_read_as_one_dataset_in_pyarrow_pandas_and_duckdb(out):
         f"SELECT n_spans, count(DISTINCT case_id) FROM read_parquet('{path}/*/*.parquet', "
         "hive_partitioning = true) GROUP BY n_spans ORDER BY n_spans").fetchall()
     assert rows == [(1, 2), (2, 2)]
-    assert table.num_rows == sum(rows_ for rows_ in [len(two), len(pd.read_parquet(
-        path, filters=[("n_spans", "=", 1)]))])
+    one = pd.read_parquet(path, filters=[("n_spans", "=", 1)])
+    assert table.num_rows == len(one) + len(two)
 
 
 def test_cases_equal_a_direct_simulate_call(out):

@@ -44,12 +44,9 @@ def downsample(history: pd.DataFrame, points_per_span: int) -> pd.DataFrame:
     return history.iloc[np.concatenate(keep)].reset_index(drop=True)
 
 
-def _number(x):
-    if x is None:
-        return math.nan
-    if isinstance(x, (bool, np.bool_)):
-        return float(x)
-    return float(x)
+def _number(x) -> float:
+    """A summary value as a float; ``None`` (undefined) as NaN."""
+    return math.nan if x is None else float(x)
 
 
 def run_case(case: dict, solver: dict, points_per_span: int):

@@ -21,10 +21,11 @@ GUIDEWAY_KEYS = ("layout", "span_length", "n_spans", "EI", "EA", "mass_per_lengt
 PARAMETER_COLUMNS = ("motion", "entry_speed", *VEHICLE_KEYS, *GUIDEWAY_KEYS)
 MAX_CASES = 100_000
 
-# Measured on one core: about 0.1 s per span with 16 elements per span, nearly independent of
-# the speed (the time step follows the passage over an element at high speed and the axial
-# period at low speed). A batch job adds a fixed start-up (interpreter, imports, cache load).
-SECONDS_PER_SPAN = 0.1
+# Measured on one core with 16 elements per span: about 0.05 s x n_spans^2, nearly independent
+# of the speed and the stiffness (the number of steps grows with n_spans, the work of a step
+# with the number of unknowns, and both with the elements per span). A batch job adds a fixed
+# start-up (interpreter, imports, loading the kernels).
+SECONDS_PER_SPAN_SQUARED = 0.05
 BATCH_STARTUP_S = 30.0
 
 
@@ -62,8 +63,8 @@ def build_inputs(case: dict):
 
 
 def estimated_cost_s(cases: pd.DataFrame, elements_per_span: int = 16) -> pd.Series:
-    """Estimated wall time of each case (s): proportional to the number of elements."""
-    return SECONDS_PER_SPAN * cases["n_spans"].astype(float) * elements_per_span / 16
+    """Estimated wall time of each case (s): ``0.05 s x (n_spans x elements_per_span / 16)^2``."""
+    return SECONDS_PER_SPAN_SQUARED * (cases["n_spans"].astype(float) * elements_per_span / 16)**2
 
 
 def assign_batches(cases: pd.DataFrame, batch_size: int) -> pd.Series:
@@ -100,7 +101,7 @@ def batch_runtime_min(batch_cases: list[dict]) -> int:
     return max(10, math.ceil(2.0 * (BATCH_STARTUP_S + cost) / 60.0))
 
 
-def estimated_disk_bytes(config: dict, n_history_columns: int = 20) -> int:
+def estimated_disk_bytes(config: dict, n_history_columns: int = 30) -> int:
     """Upper estimate of the bytes a campaign writes (uncompressed 8-byte values)."""
     cases = case_table(config)
     history_rows = int((cases["n_spans"] * (config["history_points_per_span"] + 1)).sum())

@@ -18,8 +18,6 @@ import yaml
 
 from .._validate import did_you_mean as _close_match
 
-SCHEMA_PATH = Path("workflow") / "schemas" / "config.schema.yaml"
-GROUPS = ("vehicle", "guideway")
 _NUMBER = re.compile(r"^\s*[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*$")
 
 
@@ -232,14 +230,3 @@ def config_hash(config: dict) -> str:
     text = json.dumps(config, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
-
-def load(path: str | Path, schema_path: str | Path = SCHEMA_PATH, *,
-         defaults: dict | None = None) -> dict:
-    """Read a campaign YAML file (optionally over ``defaults``, ``sweep`` replaced whole)."""
-    with open(path, encoding="utf-8") as fh:
-        user = yaml.safe_load(fh) or {}
-    config = {**copy.deepcopy(defaults or {}), **user}
-    for group in GROUPS:
-        if defaults and isinstance(user.get(group), dict) and isinstance(defaults.get(group), dict):
-            config[group] = {**defaults[group], **user[group]}
-    return validate(config, load_schema(schema_path))

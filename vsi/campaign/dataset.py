@@ -17,7 +17,6 @@ import pyarrow.parquet as pq
 
 from ..io import write_parquet_atomic
 from .batch import cases_frame, spans_frame
-from .cases import PARAMETER_COLUMNS
 
 PARTITION_KEY = "n_spans"
 CAMPAIGN_UNITS = {
@@ -99,5 +98,3 @@ def _replace_dir(new: Path, target: Path) -> None:
     if old is not None:
         shutil.rmtree(old, ignore_errors=True)
 
-
-__all__ = ["collect", "write_batch", "units", "PARAMETER_COLUMNS", "PARTITION_KEY"]
