@@ -202,8 +202,9 @@ class Reference:
             kw["jac"] = (lambda t, z: jac) if method == "LSODA" else jac
         self.n_calls = 0
         t_end = 20.0 * L / v0
-        sol = solve_ivp(self.rhs, (0.0, t_end), z0, method=method, rtol=rtol, atol=atol,
-                        events=arrive, **kw)
+        with np.errstate(all="ignore"):  # trial steps that diverge are rejected anyway
+            sol = solve_ivp(self.rhs, (0.0, t_end), z0, method=method, rtol=rtol, atol=atol,
+                            events=arrive, **kw)
         if sol.status != 1 or len(sol.t_events[0]) == 0:
             raise RuntimeError(f"solve_ivp did not reach Y = L: {sol.message}")
         ze = sol.y_events[0][0]
