@@ -9,14 +9,14 @@ import time
 
 import pytest
 
-from workflow_support import (_TMP, assert_same_data, copy_workflow, env, finished_batches,
-                              jobs_of, read_dataset, run_campaign, session_alive, snakemake,
-                              snakemake_exe, tiny, write_config)
+from workflow_support import (_TMP, TINY, assert_same_data, copy_workflow, env,
+                              finished_batches, jobs_of, read_dataset, session_alive, snakemake,
+                              snakemake_exe, tiny, tiny_one_per_batch, write_config)
 
 pytestmark = pytest.mark.workflow
-CONFIG = tiny(campaign="interrupt", batch_size=1,
-              sweep={"entry_speed": [50.0, 75.0, 100.0], "n_spans": [1, 2]})
-BATCHES = {f"b{i:03d}" for i in range(6)}
+# four batches of one case; the uninterrupted reference is the same config run on one core
+CONFIG = tiny(batch_size=1)
+BATCHES = {f"b{i:03d}" for i in range(4)}
 
 
 def test_a_killed_campaign_is_finished_by_the_same_command():
@@ -40,7 +40,7 @@ def test_a_killed_campaign_is_finished_by_the_same_command():
         time.sleep(0.1)
     done = finished_batches(first_log.read_text())
     assert done and done != BATCHES, done
-    out = work / "results" / "interrupt"
+    out = work / "results" / TINY["campaign"]
     assert not (out / "cases.parquet").exists()
     kept = {b: (out / "batches" / b / "cases.parquet").stat().st_mtime_ns for b in done}
 
@@ -50,5 +50,5 @@ def test_a_killed_campaign_is_finished_by_the_same_command():
     assert {b: (out / "batches" / b / "cases.parquet").stat().st_mtime_ns for b in done} == kept
     assert not list(out.rglob("*.tmp"))
 
-    reference = run_campaign("interrupt-reference", CONFIG) / "results" / "interrupt"
+    reference = tiny_one_per_batch() / "results" / TINY["campaign"]
     assert_same_data(read_dataset(out), read_dataset(reference))

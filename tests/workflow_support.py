@@ -96,6 +96,15 @@ def tiny_campaign() -> Path:
     return run_campaign("tiny", TINY)
 
 
+@functools.cache
+def tiny_one_per_batch() -> Path:
+    """The tiny campaign with one case per batch on one core, run once per test session."""
+    work = copy_workflow(_TMP / "tiny-one-per-batch")
+    write_config(work / "campaign.yaml", tiny(batch_size=1))
+    snakemake(work, "--cores", "1", "--configfile", "campaign.yaml")
+    return work
+
+
 def tiny(**changes) -> dict:
     out = copy.deepcopy(TINY)
     out.update(changes)
