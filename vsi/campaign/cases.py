@@ -3,12 +3,13 @@
 ``case_id`` is ``c`` and the zero-padded index of the case in sweep order (the axes in the
 order written, the last varying fastest), e.g. ``c0007``. Batches are a deterministic function
 of the configuration: the cases, most expensive first (ties by index), each go to the least loaded
-of ``ceil(n_cases / batch_size)`` batches ``b000, b001, ...`` that has room, so that every
-batch costs about the same.
+of ``ceil(n_cases / batch_size)`` batches ``b000, b001, ...`` (zero-padded to a common width)
+that has room, so that every batch costs about the same.
 """
 
 from __future__ import annotations
 
+import heapq
 import itertools
 import math
 
@@ -73,13 +74,15 @@ def assign_batches(cases: pd.DataFrame, batch_size: int) -> pd.Series:
     n_batches = max(1, math.ceil(len(cases) / batch_size))
     cost = estimated_cost_s(cases).to_numpy()
     order = sorted(range(len(cases)), key=lambda i: (-cost[i], i))
-    load, count, batch = [0.0] * n_batches, [0] * n_batches, [""] * len(cases)
+    width = max(3, len(str(n_batches - 1)))
+    room = [(0.0, k) for k in range(n_batches)]  # (load, batch) of the batches with room
+    count, batch = [0] * n_batches, [""] * len(cases)
     for i in order:  # longest first, each to the least loaded batch with room
-        b = min((k for k in range(n_batches) if count[k] < batch_size),
-                key=lambda k: (load[k], k))
-        load[b] += cost[i]
-        count[b] += 1
-        batch[i] = f"b{b:03d}"
+        load, k = heapq.heappop(room)
+        count[k] += 1
+        batch[i] = f"b{k:0{width}d}"
+        if count[k] < batch_size:
+            heapq.heappush(room, (load + cost[i], k))
     return pd.Series(batch, index=cases.index, name="batch")
 
 
