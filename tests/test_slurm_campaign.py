@@ -15,6 +15,7 @@ import importlib.util
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pandas as pd
@@ -42,7 +43,7 @@ TIMEOUT_S = 900
 # Stalls within its first span: a 5e4 N m braking torque against the 3 t wheel at 25 m/s
 # (the same case as tests/test_reliability_failed_cases.py).
 FAILING = tiny(campaign="failing", sweep={"entry_speed": [25.0, 125.0],
-                                          "torque": [0.0, -5.0e4]}, batch_size=1)
+                                          "torque": [0.0, -5.0e4]}, batch_size=2)
 
 
 @pytest.fixture(scope="session")
@@ -64,9 +65,8 @@ def node_cache(tmp_path_factory):
     return tmp_path_factory.mktemp("node-local")
 
 
-def slurm_snakemake(cluster_, work: Path, node_cache: Path, *args: str,
-                    check: bool = True) -> subprocess.CompletedProcess:
-    """``snakemake --profile profiles/slurm`` in ``work``, on the test cluster."""
+def slurm_command(cluster_, node_cache: Path, *args: str) -> tuple[list[str], dict]:
+    """``snakemake --profile profiles/slurm`` for the test cluster: command and environment."""
     env = cluster_.env()
     env.pop("NUMBA_CACHE_DIR", None)  # the profile's node-local default is under test
     env["VSI_NODE_CACHE"] = str(node_cache)
@@ -75,13 +75,23 @@ def slurm_snakemake(cluster_, work: Path, node_cache: Path, *args: str,
            # a few seconds on this idle cluster; 20 s on a shared one
            "--slurm-init-seconds-before-status-checks", "3",
            "--slurm-keep-successful-logs", *args]
+    return cmd, env
+
+
+def slurm_failure(work: Path, returncode: int, stderr: str) -> str:
+    logs = "\n".join(f"--- {p.name}\n{p.read_text(errors='replace')[-3000:]}"
+                     for p in sorted((work / ".snakemake" / "slurm_logs").rglob("*.log")))
+    return f"snakemake on SLURM failed ({returncode}):\n{stderr[-6000:]}\n{logs}"
+
+
+def slurm_snakemake(cluster_, work: Path, node_cache: Path, *args: str,
+                    check: bool = True) -> subprocess.CompletedProcess:
+    """Run ``snakemake --profile profiles/slurm`` in ``work``, on the test cluster."""
+    cmd, env = slurm_command(cluster_, node_cache, *args)
     proc = subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True,
                           timeout=TIMEOUT_S)
     if check and proc.returncode != 0:
-        logs = "\n".join(f"--- {p.name}\n{p.read_text(errors='replace')[-3000:]}"
-                         for p in sorted((work / ".snakemake" / "slurm_logs").rglob("*.log")))
-        raise AssertionError(f"snakemake on SLURM failed ({proc.returncode}):\n"
-                             f"{proc.stderr[-6000:]}\n{logs}")
+        raise AssertionError(slurm_failure(work, proc.returncode, proc.stderr))
     return proc
 
 
@@ -165,3 +175,48 @@ def test_slurm_failing_case_is_reported_and_the_rest_completes(slurm_cluster, no
     assert set(rows) == set(cases.index)
     (stalled,) = failed.index
     assert rows[stalled]["stalled"] == "yes" and "flagged" in rows[stalled]["_class"]
+
+
+def first_running_job(cluster_, work: Path, timeout: float = 300.0) -> str:
+    """Id of the first SLURM job that runs with ``work`` as its working directory."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        listing = subprocess.run(["squeue", "-h", "-t", "RUNNING", "-o", "%i|%Z"],
+                                 env=cluster_.env(), capture_output=True, text=True,
+                                 timeout=60).stdout
+        for line in listing.splitlines():
+            job, _, workdir = line.partition("|")
+            if Path(workdir).resolve() == work.resolve():
+                return job
+        time.sleep(0.2)
+    raise AssertionError(f"no job of {work} started running within {timeout:.0f} s")
+
+
+def test_slurm_killed_job_is_reported_the_rest_completes_and_a_rerun_resumes(
+        slurm_cluster, node_cache, tmp_path_factory):
+    work = slurm_workdir(tmp_path_factory, "killed", tiny(campaign="killed"))
+    out = work / "results" / "killed"
+    # One job per batch and no retries, so that the killed job's batch stays missing.
+    cmd, env = slurm_command(slurm_cluster, node_cache, "--group-components", "batches=1",
+                             "--retries", "0")
+    run = subprocess.Popen(cmd, cwd=work, env=env, stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
+    try:
+        victim = first_running_job(slurm_cluster, work)
+        subprocess.run(["scancel", victim], env=slurm_cluster.env(), check=True, timeout=60)
+        _, stderr = run.communicate(timeout=TIMEOUT_S)
+    finally:
+        if run.poll() is None:
+            run.kill()
+            run.communicate()
+    assert run.returncode == 1, slurm_failure(work, run.returncode, stderr)
+    assert f"JOB {victim} ON" in stderr and "CANCELLED" in stderr, stderr[-3000:]
+    done = sorted(p.parent.name for p in (out / "batches").glob("*/cases.parquet"))
+    assert len(done) == 1 and not (out / "cases.parquet").exists(), done
+    before = set(job_logs(work))
+
+    # The same command again: only the killed batch is submitted, then the dataset is built.
+    slurm_snakemake(slurm_cluster, work, node_cache, "--group-components", "batches=1")
+    assert len(set(job_logs(work)) - before) == 1
+    cases = pd.read_parquet(out / "cases.parquet")
+    assert len(cases) == 4 and (cases["status"] == "exited").all()

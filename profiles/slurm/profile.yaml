@@ -1,6 +1,7 @@
 # Run the campaign on a SLURM cluster:  snakemake --profile profiles/slurm [--configfile ...]
 # Run it from the project folder, on a login/submit host. docs/cluster.md explains each key.
-# profiles/default/ is still read as the workflow profile; its keys win where both set one.
+# profiles/default/ is still read as the workflow profile and wins on any key both set; it
+# supplies rerun-incomplete, keep-going, nolock, latency-wait and show-failed-logs.
 executor: slurm
 # SLURM jobs queued or running at once.
 jobs: 100
@@ -20,11 +21,9 @@ default-resources:
   mem_mb: 2000
   # slurm_partition: <partition>   # else the cluster's default partition
   # slurm_account: <account>       # then also drop `slurm-no-account` below
+# A job lost to a node failure or preemption is resubmitted; failing cases are rows of
+# data (status, message), never job failures, so a retry does not repeat a solver error.
 retries: 2
-rerun-incomplete: true
-keep-going: true
-latency-wait: 60
-show-failed-logs: true
 # Without an accounting daemon (slurmdbd) sacct/sacctmgr do not work: query job states
 # with squeue (MinJobAge must exceed 3x the first check interval, else the plugin falls
 # back to sacct), and submit without -A (sbatch uses the user's default account).
