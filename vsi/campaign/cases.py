@@ -22,11 +22,11 @@ GUIDEWAY_KEYS = ("layout", "span_length", "n_spans", "EI", "EA", "mass_per_lengt
 PARAMETER_COLUMNS = ("motion", "entry_speed", *VEHICLE_KEYS, *GUIDEWAY_KEYS)
 MAX_CASES = 100_000
 
-# Measured on one core with 16 elements per span: about 0.05 s x n_spans^2, nearly independent
-# of the speed and the stiffness (the number of steps grows with n_spans, the work of a step
-# with the number of unknowns, and both with the elements per span). A batch job adds a fixed
-# start-up (interpreter, imports, loading the kernels).
-SECONDS_PER_SPAN_SQUARED = 0.05
+# Measured with 16 elements per span (two jobs on a busy 2-core machine): about
+# 0.2 s x n_spans^2, nearly independent of the speed and the stiffness (the number of steps
+# grows with n_spans, the work of a step with the number of unknowns, and both with the
+# elements per span). A batch job adds a fixed start-up (interpreter, imports, kernels).
+SECONDS_PER_SPAN_SQUARED = 0.2
 BATCH_STARTUP_S = 30.0
 
 
@@ -64,7 +64,7 @@ def build_inputs(case: dict):
 
 
 def estimated_cost_s(cases: pd.DataFrame, elements_per_span: int = 16) -> pd.Series:
-    """Estimated wall time of each case (s): ``0.05 s x (n_spans x elements_per_span / 16)^2``."""
+    """Estimated wall time of each case (s): ``0.2 s x (n_spans x elements_per_span / 16)^2``."""
     return SECONDS_PER_SPAN_SQUARED * (cases["n_spans"].astype(float) * elements_per_span / 16)**2
 
 
@@ -109,5 +109,6 @@ def estimated_disk_bytes(config: dict, n_history_columns: int = 30) -> int:
     cases = case_table(config)
     history_rows = int((cases["n_spans"] * (config["history_points_per_span"] + 1)).sum())
     span_rows = int(cases["n_spans"].sum())
-    # batch parts and the collected dataset hold each row once each
-    return 2 * 8 * (history_rows * n_history_columns + span_rows * 6 + len(cases) * 50)
+    # batch parts and the collected dataset hold each row once each; figures and report ~2 MB
+    return 2 * 8 * (history_rows * n_history_columns + span_rows * 6 + len(cases) * 50) \
+        + 2_000_000
