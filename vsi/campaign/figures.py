@@ -104,16 +104,24 @@ def _histories_figure(ax, cases, hist, ids, y_of, x_of, boundaries: bool):
 
 
 def _lines_against_speed(ax, cases, config, y_col, scale=1.0):
+    """One line per combination of the series axes: colour by the first, style by the second."""
     axes = series_axes(config)
     sub = _at_reference(cases, config, ["entry_speed", *axes])
+    values = [sorted(sub[a].unique()) for a in axes]
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    styles = ["-", "--", ":", "-."]
     groups = sub.groupby(axes, sort=True) if axes else [((), sub)]
     drawn = False
-    for _, g in groups:
+    for key, g in groups:
+        key = key if isinstance(key, tuple) else (key,)
         g = g.sort_values("entry_speed")
-        if g[y_col].notna().any():
-            ax.plot(g["entry_speed"], g[y_col] * scale, "o-", ms=3, lw=1.2,
-                    label=_label(g.iloc[0], axes) if axes else None)
-            drawn = True
+        if not g[y_col].notna().any():
+            continue
+        colour = colours[values[0].index(key[0]) % len(colours)] if axes else None
+        style = styles[values[1].index(key[1]) % len(styles)] if len(axes) > 1 else "-"
+        ax.plot(g["entry_speed"], g[y_col] * scale, marker="o", ms=3, lw=1.2, color=colour,
+                ls=style, label=_label(g.iloc[0], axes) if axes else None)
+        drawn = True
     ax.set_xlabel("entry speed v0 (m/s)")
     if drawn and axes:
         ax.legend(fontsize=7)
@@ -156,6 +164,7 @@ def draw_all(cases_path: str, spans_path: str, histories_path: str, outputs: dic
     _histories_figure(ax, cases, hist, ids, lambda h, c: h["contact_force_y"] / c["force_y"],
                       lambda h, c: h["t"] * c["entry_speed"] / (c["n_spans"] * c["span_length"]),
                       boundaries=False)
+    ax.axhline(0.0, color="0.6", lw=0.8)
     ax.set(xlabel="normalised time t v0 / L_total", ylabel="contact force ratio Fc_y / F2")
     figs["contact_force"] = fig
 
