@@ -46,7 +46,8 @@ N_CASES = sum(len(b) for b in BATCHES.values())
 
 if workflow.is_main_process:
     mb = campaign_cases.estimated_disk_bytes(CONFIG) / 1e6
-    print(f"vsi campaign {CAMPAIGN!r}: {N_CASES} cases in {len(BATCHES)} batches of up to "
+    n = len(BATCHES)
+    print(f"vsi campaign {CAMPAIGN!r}: {N_CASES} cases in {n} batch{'es' * (n != 1)} of up to "
           f"{CONFIG['batch_size']}; about {mb:.1f} MB to write (upper estimate) under {OUT}/",
           file=sys.stderr)
 
