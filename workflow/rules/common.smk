@@ -47,9 +47,9 @@ N_CASES = sum(len(b) for b in BATCHES.values())
 if workflow.is_main_process:
     mb = campaign_cases.estimated_disk_bytes(CONFIG) / 1e6
     n = len(BATCHES)
-    print(f"vsi campaign {CAMPAIGN!r}: {N_CASES} case{"s" * (N_CASES != 1)} in {n} batch{'es' * (n != 1)} of up to "
-          f"{CONFIG['batch_size']}; about {mb:.1f} MB to write (upper estimate) under {OUT}/",
-          file=sys.stderr)
+    print(f"vsi campaign {CAMPAIGN!r}: {N_CASES} case{'s' * (N_CASES != 1)} in {n} "
+          f"batch{'es' * (n != 1)} of up to {CONFIG['batch_size']}; about {mb:.1f} MB to "
+          f"write (upper estimate) under {OUT}/", file=sys.stderr)
 
 _LOCK = []
 
