@@ -178,8 +178,19 @@ def bench_ivp(acc: dict, vsi_paper_s: float, quick: bool) -> dict:
             break
     if chosen is None:
         chosen = rtols[-1]
+    # time it, interleaved with batches of vsi runs so that both see the same machine load
     repeats = 3 if not quick else 1
-    med, times, r = timed(lambda: ref.solve(V0, "DOP853", chosen), repeats, warmup=0)
+    times, vsi_times = [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        r = ref.solve(V0, "DOP853", chosen)
+        times.append(time.perf_counter() - t0)
+        for _ in range(5):
+            t0 = time.perf_counter()
+            vsi.simulate(g, v, V0)
+            vsi_times.append(time.perf_counter() - t0)
+    med, vsi_med = statistics.median(times), statistics.median(vsi_times)
+    tight = scan[-1]
     others = []
     if not quick:
         jac = ref.linear_jacobian()
@@ -201,7 +212,10 @@ def bench_ivp(acc: dict, vsi_paper_s: float, quick: bool) -> dict:
             "median_s": med, "times_s": times, "exit_speed": r["exit_speed"],
             "velocity_drop_pct": r["velocity_drop_pct"], "nfev": r["nfev"],
             "n_steps": r["n_steps"], "errors": e, "others": others,
-            "ratio": med / vsi_paper_s}
+            "vsi_interleaved_median_s": vsi_med, "vsi_interleaved_times_s": vsi_times,
+            "ratio": med / vsi_med, "ratio_vs_section1": med / vsi_paper_s,
+            "validation": {"rtol": tight["rtol"], "exit_speed": tight["exit_speed"],
+                           "velocity_drop_pct": tight["velocity_drop_pct"]}}
 
 
 def bench_case(n_spans: int, layout: str, repeats: int) -> dict:
@@ -267,7 +281,7 @@ def main(argv=None) -> int:
            "started": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime())}
     vsi.warm_cache()
     print(f"vsi solver benchmark ({'quick' if quick else 'full'}; medians of {repeats} "
-          f"(paper case {repeats if quick else max(repeats, 15)}, 16+ spans 3) "
+          f"(paper case and 1-2 spans {repeats if quick else max(repeats, 15)}, 16+ spans 3) "
           f"after a warm-up; load average {res['load_average'][0]:.1f} on "
           f"{os.cpu_count()} cores)\n")
 
@@ -308,7 +322,15 @@ def main(argv=None) -> int:
     print(f"   chosen: DOP853, rtol = {ivp['chosen_rtol']:.0e} (atol = rtol x state scales): "
           f"median {fmt_t(ivp['median_s']).strip()} of {len(ivp['times_s'])}, "
           f"velocity drop {ivp['velocity_drop_pct']:.4f} % (vsi {paper['velocity_drop_pct']:.4f} %)")
-    print(f"   RATIO solve_ivp / vsi = {ivp['ratio']:.0f}   (target >= 300: "
+    val = ivp["validation"]
+    vref = acc.get("fine", acc["converged"])
+    print(f"   validation: DOP853 at rtol = {val['rtol']:.0e} vs the finest vsi run: exit speed "
+          f"{val['exit_speed'] - vref:+.1e} m/s; velocity drop {val['velocity_drop_pct']:.5f} % "
+          f"vs {100.0 * (1.0 - vref / V0):.5f} %")
+    print(f"   vsi paper case timed between the solve_ivp runs: median "
+          f"{fmt_t(ivp['vsi_interleaved_median_s']).strip()} of {len(ivp['vsi_interleaved_times_s'])}")
+    print(f"   RATIO solve_ivp / vsi = {ivp['ratio']:.0f}   (against section 1's median: "
+          f"{ivp['ratio_vs_section1']:.0f}; target >= 300: "
           f"{'met' if ivp['ratio'] >= 300 else 'NOT met'})")
 
     ten = res["continuous_10"] = bench_case(10, "continuous", repeats)
@@ -323,7 +345,10 @@ def main(argv=None) -> int:
     for layout in ("simply_supported", "continuous"):
         rows = scaling[layout] = []
         for n_spans in spans_list:
-            rep = repeats if n_spans <= 10 else min(repeats, 3)  # 16, 32 spans: ~20-90 s a run
+            # cheap cases get more repeats (their medians set the ratios); 16, 32 spans take
+            # 20 s to 90 s a run and get three
+            rep = (repeats if quick else max(repeats, 15)) if n_spans <= 2 else (
+                repeats if n_spans <= 10 else min(repeats, 3))
             row = bench_case(n_spans, layout, rep)
             rows.append(row)
             print(f"   {layout:16s} {n_spans:5d} {row['n_unknowns']:8d} {row['n_steps']:6d} "
@@ -367,7 +392,9 @@ def main(argv=None) -> int:
           f"bare python start-up {cold['python_startup_s']:.3f} s)")
     print("   largest imports (cumulative): " + ", ".join(
         f"{d['module']} {d['cum_s']:.2f} s" for d in cold["top_imports"]))
-    print(f"   target: first case done within 1 s of import vsi: "
+    print(f"   from the end of import vsi to the end of the first case: "
+          f"{last['first_case']:.3f} s")
+    print(f"   target: first case done within 1 s of import vsi (from before the import): "
           f"{'met' if last['total'] <= 1.0 else 'NOT met'} ({last['total']:.2f} s)")
 
     res["targets"] = {
