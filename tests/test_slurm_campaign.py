@@ -52,7 +52,7 @@ def slurm_cluster():
     if reason:
         pytest.skip(f"no SLURM cluster can be started here: {reason}")
     state_dir = cluster.default_state_dir()
-    was_running = all(cluster._running(state_dir.resolve()).values())
+    was_running = cluster.is_running(state_dir)
     running = cluster.start(state_dir)
     yield running
     if not was_running:

@@ -75,6 +75,7 @@ class Cluster:
 
 
 def default_state_dir() -> Path:
+    """``$VSI_SLURM_DIR``, else ``vsi-slurm`` in the temporary directory."""
     return Path(os.environ.get("VSI_SLURM_DIR") or Path(tempfile.gettempdir()) / "vsi-slurm")
 
 
@@ -224,6 +225,11 @@ def _running(state_dir: Path) -> dict[str, int | None]:
         "slurmctld": _pid_alive(state_dir / "slurmctld.pid", "slurmctld"),
         "slurmd": _pid_alive(state_dir / "slurmd.pid", "slurmd"),
     }
+
+
+def is_running(state_dir: Path | None = None) -> bool:
+    """Whether slurmctld and slurmd of the cluster in ``state_dir`` both run."""
+    return all(_running(Path(state_dir or default_state_dir()).resolve()).values())
 
 
 def start(state_dir: Path | None = None, timeout: float = 60.0) -> Cluster:
