@@ -7,5 +7,6 @@ rerun-incomplete: true
 # the operating system releases when the run ends, however it ends.
 nolock: true
 keep-going: true
-latency-wait: 10
+# no latency-wait here: this profile wins key by key over a cluster profile, whose
+# shared file system may need a longer one (profiles/slurm sets its own)
 show-failed-logs: true

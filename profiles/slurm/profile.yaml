@@ -1,10 +1,12 @@
 # Run the campaign on a SLURM cluster:  snakemake --profile profiles/slurm [--configfile ...]
 # Run it from the project folder, on a login/submit host. docs/cluster.md explains each key.
 # profiles/default/ is still read as the workflow profile and wins on any key both set; it
-# supplies rerun-incomplete, keep-going, nolock, latency-wait and show-failed-logs.
+# supplies rerun-incomplete, keep-going, nolock and show-failed-logs.
 executor: slurm
 # SLURM jobs queued or running at once.
 jobs: 100
+# Outputs written on a compute node can take a while to appear on a shared file system.
+latency-wait: 60
 # CPUs of one grouped job, and of the cheap local rules (collect, figures, report) on the
 # submit host. The plugin runs a group's members one after the other (its --jobs 1 inside
 # the job), so one CPU is what a group job uses: asking for more would leave them idle.

@@ -15,7 +15,8 @@ rule run_batch:
         points_per_span=CONFIG["history_points_per_span"],
         numba_cache=NUMBA_CACHE,
     resources:
-        runtime=lambda w: campaign_cases.batch_runtime_min(BATCHES[w.batch]),
+        # a retried batch (after a time-out) gets proportionally more time
+        runtime=lambda w, attempt: attempt * campaign_cases.batch_runtime_min(BATCHES[w.batch]),
         mem_mb=2000,
     threads: 1
     log:

@@ -20,7 +20,7 @@ with open(snakemake.log[0], "w", encoding="utf-8", buffering=1) as log:
         print(line, file=log, flush=True)
 
     say(f"vsi {vsi.__version__}, NUMBA_CACHE_DIR={os.environ['NUMBA_CACHE_DIR']}")
-    vsi.warm_cache()
+    say(f"kernels ready in {vsi.warm_cache():.1f} s")
     cases, spans, histories = run_batch(snakemake.params.cases, dict(snakemake.params.solver),
                                         snakemake.params.points_per_span, log=say)
     write_batch(cases, spans, histories, dict(snakemake.output.items()), extra={})
