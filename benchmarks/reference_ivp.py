@@ -41,7 +41,7 @@ class Reference:
         if vehicle.model != "wheel" or vehicle.force_x != 0.0:
             raise ValueError("the reference implements the linear 'wheel' model with F1 = 0")
         self.mesh = mesh = assemble(guideway, n_el)
-        n = self.n = mesh.n_dofs
+        self.n = mesh.n_dofs
         self.L = float(mesh.span_end[0])
         self.x0 = float(mesh.span_start[0])
         self.h = float(mesh.h[0])

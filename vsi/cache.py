@@ -9,7 +9,6 @@ the others wait and then load it.
 from __future__ import annotations
 
 import fcntl
-import os
 from pathlib import Path
 
 import numba

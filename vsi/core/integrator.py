@@ -29,9 +29,9 @@ number of structural coordinates.
 import numpy as np
 
 from ._jit import jit
-from .banded import band_cholesky, band_matvec, band_quadratic, band_solve
-from .kinematics import (contact_jacobian, contact_position, discrete_derivative,
-                         field_values, point_basis, scatter)
+from .banded import band_cholesky, band_quadratic
+from .kinematics import contact_jacobian, contact_position, field_values, point_basis
+from .step import newton_step, project_velocities
 
 # status codes (mapped to names and messages in vsi.result)
 RUNNING, EXITED, STALLED, DIVERGED, TIME_LIMIT, CONTACT_LOST = 0, 1, 2, 3, 4, 5
@@ -48,45 +48,7 @@ V_M, V_IY, V_TR, V_RBAR, V_F1, V_F2, V_ALPHA, V_BETA, V_SO, V_WHEEL, N_VEH = ran
  O_YSCALE, N_OPT) = range(11)
 # info vector returned
 (I_STATUS, I_NROWS, I_T, I_Y, I_EXIT_SPEED, I_E_STRUCT, I_LOST, I_LOST_AT, I_MIN_U2,
- I_FAIL_T, I_MAX_FC, I_MIN_FC, I_FIRST_LOSS_T, N_INFO) = range(14)
-
-
-@jit
-def bordered_solve(L, use_u, U1, U2, V1, V2, Z1, Z2, f, e, a, b1, b2, z, wf, has_border):
-    """Solve ``[[a, e^T], [f, B]] [y; z] = [b1; b2]`` with ``B = A + U1 V1^T + U2 V2^T``.
-
-    ``L`` is the banded Cholesky factor of ``A``. Without a border only ``B z = b2`` is
-    solved. Returns ``y``; ``z`` receives the rest. ``Z1, Z2, wf``: work vectors.
-    """
-    band_solve(L, b2, z)
-    if has_border:
-        band_solve(L, f, wf)
-    if use_u:
-        band_solve(L, U1, Z1)
-        band_solve(L, U2, Z2)
-        g11 = 1.0 + V1 @ Z1
-        g12 = V1 @ Z2
-        g21 = V2 @ Z1
-        g22 = 1.0 + V2 @ Z2
-        det = g11 * g22 - g12 * g21
-        _woodbury(z, Z1, Z2, V1, V2, g11, g12, g21, g22, det)
-        if has_border:
-            _woodbury(wf, Z1, Z2, V1, V2, g11, g12, g21, g22, det)
-    if not has_border:
-        return 0.0
-    y = (b1 - e @ z) / (a - e @ wf)
-    z -= wf * y
-    return y
-
-
-@jit
-def _woodbury(w, Z1, Z2, V1, V2, g11, g12, g21, g22, det):
-    # w <- w - Z G^{-1} V^T w   (the Sherman-Morrison-Woodbury correction, rank two)
-    r1 = V1 @ w
-    r2 = V2 @ w
-    s1 = (g22 * r1 - g12 * r2) / det
-    s2 = (-g21 * r1 + g11 * r2) / det
-    w -= Z1 * s1 + Z2 * s2
+ I_FAIL_T, I_FIRST_LOSS_T, N_INFO) = range(12)
 
 
 @jit
@@ -103,7 +65,6 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
     max_steps, tol, max_it = int(opt[O_MAXSTEPS]), opt[O_TOL], int(opt[O_MAXIT])
     stop_on_loss, prescribed = opt[O_STOPLOSS] > 0.5, opt[O_PRESCRIBED] > 0.5
     q_scale, Y_scale = opt[O_QSCALE], opt[O_YSCALE]
-    L_total = span_end[n_spans - 1]
 
     hist = np.empty((hist_capacity, N_HIST))
     info = np.full(N_INFO, np.nan)
@@ -127,7 +88,6 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
     field_values(vals0, e0, el_dofs, q, F0)
     g1, g2 = contact_position(F0, alpha, beta, Rbar, so)
     y1, y2 = Y + g1, Rbar + g2
-    y1_ref, y2_ref = y1, y2
     vy1, vy2 = v0, 0.0  # the beam is at rest: ydot = (Ydot, 0)
     Wext = Wdrv = Wimp = Diss = Impact = Wjump = Numdiss = Wnum = 0.0
 
@@ -195,7 +155,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
                 if not band_cholesky(A_band, LA):
                     break
                 dt_fact = dt
-            conv, it, e1, dY, lam1, lam2, G1Y, G2Y = _newton(
+            conv, it, e1, dY, lam1, lam2, G1Y, G2Y = newton_step(
                 dt, Y, vY, q, vq, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
                 span_start, h, n_el, n_spans, qt, qs, ct, cs, el_dofs, M_band, K_band,
                 A_band, LA, M, Iy, TR, Rbar, F1, F2, alpha, beta, so, tol, max_it,
@@ -264,7 +224,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
         if landing:
             # at a span end, first make the velocities consistent with the kinematics they
             # leave; this O(dt^2) correction is numerical, not booked: energy_residual shows it
-            vY, vy1, vy2, loss, drive = _project(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q,
+            vY, vy1, vy2, loss, drive = project_velocities(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q,
                                                  prescribed, v0, M, Iy, M_band, LM, rq, U1,
                                                  U2, fY, Z1, Z2, wf, z, tmp)
             Numdiss += loss
@@ -305,7 +265,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
             field_values(vals0, e0, el_dofs, q, F0)
             J1Y, J2Y = contact_jacobian(F0, vals0, e0, el_dofs, alpha, beta, Rbar, so,
                                         J1q, J2q)
-            vY, vy1, vy2, carnot, drive = _project(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q,
+            vY, vy1, vy2, carnot, drive = project_velocities(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q,
                                                    prescribed, v0, M, Iy, M_band, LM, rq,
                                                    U1, U2, fY, Z1, Z2, wf, z, tmp)
             Wimp += drive
@@ -340,134 +300,6 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
     info[I_MIN_U2] = min_u2
     info[I_FAIL_T] = fail_t
     return hist, info, span_speed, span_energy, span_min_u2, span_impact
-
-
-@jit
-def _newton(dt, Y, vY, q, vq, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
-            span_start, h, n_el, n_spans, qt, qs, ct, cs, el_dofs, M_band, K_band,
-            A_band, LA, M, Iy, TR, Rbar, F1, F2, alpha, beta, so, tol, max_it,
-            q_scale, Y_scale, vals1, F1f, Fb0, Fb1, dq, q1, qbar, bn, tmp, rq, c1, c2,
-            J1q, J2q, U1, U2, fY, eY, Z1, Z2, wf, z):
-    """Newton iterations of one step from ``(Y, q, vY, vq, y, vy)`` over ``dt``.
-
-    Unknowns are the increments ``dY, dq``. The residual is evaluated once more after the
-    last correction, so the returned multipliers belong to the returned state. Returns
-    ``(converged, iterations, e1, dY, lam1, lam2, G1Y, G2Y)``; ``dq``, ``c1``, ``c2``,
-    ``vals1`` and ``F1f`` hold the state at the end of the step.
-    """
-    n = q.shape[0]
-    band_matvec(M_band, vq, bn)
-    band_matvec(K_band, q, tmp)
-    for i in range(n):
-        bn[i] = 2.0 / dt * bn[i] - tmp[i]
-    k = 2.0 * M / dt**2
-    kI = 2.0 * Iy / dt**2
-    dY = v0 * dt if prescribed else vY * dt
-    for i in range(n):
-        dq[i] = vq[i] * dt
-    dY_small = 1e-9 * Y_scale
-    conv = False
-    lam1 = lam2 = G1Y = G2Y = 0.0
-    e1 = -1
-    it = 0
-    while True:
-        Y1 = Y + dY
-        for i in range(n):
-            q1[i] = q[i] + dq[i]
-            qbar[i] = q[i] + 0.5 * dq[i]
-        e1 = point_basis(Y1, s, span_start, h, n_el, n_spans, qt, qs, ct, cs, vals1)
-        field_values(vals1, e1, el_dofs, q1, F1f)
-        field_values(vals1, e1, el_dofs, qbar, Fb1)
-        field_values(vals0, e0, el_dofs, qbar, Fb0)
-        g1, g2 = contact_position(F1f, alpha, beta, Rbar, so)
-        lam1 = k * (Y1 + g1 - y1 - dt * vy1) - F1
-        lam2 = k * (Rbar + g2 - y2 - dt * vy2) - F2
-        G1Y, G2Y = discrete_derivative(Y, Y1, vals0, e0, vals1, e1, el_dofs, F0, F1f,
-                                       Fb0, Fb1, alpha, beta, Rbar, so, dY_small, c1, c2)
-        if conv or it >= max_it:
-            break
-        band_matvec(A_band, dq, tmp)
-        for i in range(n):
-            rq[i] = -(tmp[i] - bn[i] + c1[i] * lam1 + c2[i] * lam2)
-        rY = kI * (dY - dt * vY) - TR + G1Y * lam1 + G2Y * lam2
-        J1Y, J2Y = contact_jacobian(F1f, vals1, e1, el_dofs, alpha, beta, Rbar, so,
-                                    J1q, J2q)
-        for i in range(n):
-            U1[i] = k * c1[i]
-            U2[i] = k * c2[i]
-            fY[i] = k * (c1[i] * J1Y + c2[i] * J2Y)
-            eY[i] = k * (G1Y * J1q[i] + G2Y * J2q[i])
-        # the multipliers act through shape functions that move with Y1 (geometric terms)
-        scatter(fY, vals1[1], e1, el_dofs, 0.5 * lam1 * alpha)
-        scatter(fY, vals1[5], e1, el_dofs, 0.5 * lam1 * beta)
-        scatter(fY, vals1[4], e1, el_dofs, 0.5 * lam2)
-        if abs(dY) >= dY_small:
-            w = 0.5 / dY
-            scatter(eY, vals1[0], e1, el_dofs, w * lam1 * alpha)
-            scatter(eY, vals0[0], e0, el_dofs, -w * lam1 * alpha)
-            scatter(eY, vals1[4], e1, el_dofs, w * lam1 * beta)
-            scatter(eY, vals0[4], e0, el_dofs, -w * lam1 * beta)
-            scatter(eY, vals1[3], e1, el_dofs, w * lam2)
-            scatter(eY, vals0[3], e0, el_dofs, -w * lam2)
-        aY = kI + k * (G1Y * J1Y + G2Y * J2Y)
-        dYc = bordered_solve(LA, M > 0.0, U1, U2, J1q, J2q, Z1, Z2, fY, eY, aY, -rY,
-                             rq, z, wf, not prescribed)
-        dqmax = 0.0
-        for i in range(n):
-            dq[i] += z[i]
-            dqmax = max(dqmax, abs(z[i]))
-        dY += dYc
-        it += 1
-        if not (np.isfinite(dYc) and np.isfinite(dqmax)):
-            return False, it, e1, dY, lam1, lam2, G1Y, G2Y
-        conv = abs(dYc) <= tol * Y_scale and dqmax <= tol * q_scale
-    return conv, it, e1, dY, lam1, lam2, G1Y, G2Y
-
-
-@jit
-def _project(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q, prescribed, v0, M, Iy, M_band, LM, rq,
-             U1, U2, fY, Z1, Z2, wf, z, dv):
-    """D-orthogonal projection of the velocities onto those the kinematics ``J`` allows.
-
-    Solves ``M_J x_dot+ = W^T D w-`` (formulation note, Sec. 3) with
-    ``M_J = M J1^T J1 + M J2^T J2 + diag(Iy, M_b)``; under prescribed motion ``Ydot`` stays
-    ``v0`` and only ``qdot`` is projected. ``vq`` is updated in place. Returns
-    ``(vY, vy1, vy2, carnot, drive)``: the Carnot loss ``1/2 |w+ - w-|_D^2 >= 0`` and the work
-    of the drive's impulse (prescribed motion; zero otherwise).
-    """
-    n = vq.shape[0]
-    band_matvec(M_band, vq, rq)
-    for i in range(n):
-        dv[i] = vq[i]
-        rq[i] += M * (J1q[i] * vy1 + J2q[i] * vy2)
-        U1[i] = M * J1q[i]
-        U2[i] = M * J2q[i]
-        fY[i] = M * (J1q[i] * J1Y + J2q[i] * J2Y)
-    if prescribed:
-        for i in range(n):
-            rq[i] -= fY[i] * v0
-        bordered_solve(LM, M > 0.0, U1, U2, J1q, J2q, Z1, Z2, fY, fY, 0.0, 0.0, rq, z, wf,
-                       False)
-        vYn = v0
-    else:
-        aY = Iy + M * (J1Y * J1Y + J2Y * J2Y)
-        b1 = Iy * vY + M * (J1Y * vy1 + J2Y * vy2)
-        vYn = bordered_solve(LM, M > 0.0, U1, U2, J1q, J2q, Z1, Z2, fY, fY, aY, b1, rq, z,
-                             wf, True)
-    for i in range(n):
-        vq[i] = z[i]
-        dv[i] -= z[i]  # old minus new
-    vy1n = J1Y * vYn + J1q @ vq
-    vy2n = J2Y * vYn + J2q @ vq
-    band_matvec(M_band, dv, wf)
-    dKb = -(vq @ wf) - 0.5 * (dv @ wf)  # 1/2 vq+ M vq+ - 1/2 vq- M vq-
-    carnot = 0.5 * (M * ((vy1n - vy1)**2 + (vy2n - vy2)**2) + Iy * (vYn - vY)**2
-                    + (dv @ wf))
-    drive = 0.0
-    if prescribed:
-        dKv = 0.5 * (M * (vy1n**2 + vy2n**2 - vy1**2 - vy2**2) + Iy * (vYn**2 - vY**2))
-        drive = dKv + dKb + carnot
-    return vYn, vy1n, vy2n, carnot, drive
 
 
 @jit
