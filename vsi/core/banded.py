@@ -79,38 +79,45 @@ def band_solve(L, b, x):
 
 
 @jit
-def bordered_solve(L, use_u, U1, U2, V1, V2, Z1, Z2, f, e, a, b1, b2, z, wf, has_border):
+def bordered_solve(L, use_u, U1, U2, V1, V2, Z1, Z2, f, e, a, b1, b2, z, wf, has_border,
+                   G, reuse):
     """Solve ``[[a, e^T], [f, B]] [y; z] = [b1; b2]`` with ``B = A + U1 V1^T + U2 V2^T``.
 
     ``L`` is the banded Cholesky factor of ``A``. Without a border only ``B z = b2`` is
-    solved. Returns ``y``; ``z`` receives the rest. ``Z1, Z2, wf``: work vectors.
+    solved. Returns ``y``; ``z`` receives the rest. ``Z1, Z2, wf`` and ``G`` (length 6) keep
+    what depends on the matrix alone: with ``reuse`` a further right-hand side costs one
+    banded solve (a chord-Newton iteration with a frozen Jacobian).
     """
-    band_solve(L, b2, z)
-    if has_border:
-        band_solve(L, f, wf)
-    if use_u:
-        band_solve(L, U1, Z1)
-        band_solve(L, U2, Z2)
-        g11 = 1.0 + V1 @ Z1
-        g12 = V1 @ Z2
-        g21 = V2 @ Z1
-        g22 = 1.0 + V2 @ Z2
-        det = g11 * g22 - g12 * g21
-        _woodbury(z, Z1, Z2, V1, V2, g11, g12, g21, g22, det)
+    if not reuse:
         if has_border:
-            _woodbury(wf, Z1, Z2, V1, V2, g11, g12, g21, g22, det)
+            band_solve(L, f, wf)
+        if use_u:
+            band_solve(L, U1, Z1)
+            band_solve(L, U2, Z2)
+            G[0] = 1.0 + V1 @ Z1
+            G[1] = V1 @ Z2
+            G[2] = V2 @ Z1
+            G[3] = 1.0 + V2 @ Z2
+            G[4] = G[0] * G[3] - G[1] * G[2]
+            if has_border:
+                _woodbury(wf, Z1, Z2, V1, V2, G)
+        if has_border:
+            G[5] = a - e @ wf
+    band_solve(L, b2, z)
+    if use_u:
+        _woodbury(z, Z1, Z2, V1, V2, G)
     if not has_border:
         return 0.0
-    y = (b1 - e @ z) / (a - e @ wf)
+    y = (b1 - e @ z) / G[5]
     z -= wf * y
     return y
 
 
 @jit
-def _woodbury(w, Z1, Z2, V1, V2, g11, g12, g21, g22, det):
+def _woodbury(w, Z1, Z2, V1, V2, G):
     # w <- w - Z G^{-1} V^T w   (the Sherman-Morrison-Woodbury correction, rank two)
     r1 = V1 @ w
     r2 = V2 @ w
-    s1 = (g22 * r1 - g12 * r2) / det
-    s2 = (-g21 * r1 + g11 * r2) / det
+    s1 = (G[3] * r1 - G[1] * r2) / G[4]
+    s2 = (-G[2] * r1 + G[0] * r2) / G[4]
     w -= Z1 * s1 + Z2 * s2

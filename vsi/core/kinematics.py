@@ -55,17 +55,24 @@ def point_basis(Y, s, span_start, h, n_el, n_spans, qt, qs, ct, cs, vals):
     if e < 0:
         return e
     he = h[s]
+    # h**(scale - d) for scale - d in -2..2 without pow() calls in the loop
+    pw = np.empty(5)
+    pw[2] = 1.0
+    pw[3] = he
+    pw[4] = he * he
+    pw[1] = 1.0 / he
+    pw[0] = pw[1] * pw[1]
     for d in range(3):
         for k in range(6):
             p = 0.0
             for m in range(qt.shape[2] - 1, -1, -1):
                 p = p * xi + qt[d, k, m]
-            vals[3 + d, k] = p * he ** (qs[k] - d)
+            vals[3 + d, k] = p * pw[int(qs[k]) - d + 2]
         for k in range(4):
             p = 0.0
             for m in range(ct.shape[2] - 1, -1, -1):
                 p = p * xi + ct[d, k, m]
-            vals[d, 6 + k] = p * he ** (cs[k] - d)
+            vals[d, 6 + k] = p * pw[int(cs[k]) - d + 2]
     return e
 
 

@@ -15,10 +15,10 @@ from .kinematics import (contact_jacobian, contact_position, discrete_derivative
 
 @jit
 def newton_step(dt, Y, vY, q, vq, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
-            span_start, h, n_el, n_spans, qt, qs, ct, cs, el_dofs, M_band, K_band,
-            A_band, LA, M, Iy, TR, Rbar, F1, F2, alpha, beta, so, tol, max_it,
-            q_scale, Y_scale, vals1, F1f, Fb0, Fb1, dq, q1, qbar, bn, tmp, rq, c1, c2,
-            J1q, J2q, U1, U2, fY, eY, Z1, Z2, wf, z):
+                span_start, h, n_el, n_spans, qt, qs, ct, cs, el_dofs, M_band, K_band,
+                A_band, LA, M, Iy, TR, Rbar, F1, F2, alpha, beta, so, tol, max_it,
+                q_scale, Y_scale, vals1, F1f, Fb0, Fb1, dq, q1, qbar, bn, tmp, rq, c1, c2,
+                J1q, J2q, U1, U2, fY, eY, Z1, Z2, wf, z):
     """Newton iterations of one step from ``(Y, q, vY, vq, y, vy)`` over ``dt``.
 
     Unknowns are the increments ``dY, dq``. The residual is evaluated once more after the
@@ -37,6 +37,8 @@ def newton_step(dt, Y, vY, q, vq, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed
     for i in range(n):
         dq[i] = vq[i] * dt
     dY_small = 1e-9 * Y_scale
+    Gw = np.zeros(6)
+    aY = 0.0
     conv = False
     lam1 = lam2 = G1Y = G2Y = 0.0
     e1 = -1
@@ -61,28 +63,31 @@ def newton_step(dt, Y, vY, q, vq, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed
         for i in range(n):
             rq[i] = -(tmp[i] - bn[i] + c1[i] * lam1 + c2[i] * lam2)
         rY = kI * (dY - dt * vY) - TR + G1Y * lam1 + G2Y * lam2
-        J1Y, J2Y = contact_jacobian(F1f, vals1, e1, el_dofs, alpha, beta, Rbar, so,
-                                    J1q, J2q)
-        for i in range(n):
-            U1[i] = k * c1[i]
-            U2[i] = k * c2[i]
-            fY[i] = k * (c1[i] * J1Y + c2[i] * J2Y)
-            eY[i] = k * (G1Y * J1q[i] + G2Y * J2q[i])
-        # the multipliers act through shape functions that move with Y1 (geometric terms)
-        scatter(fY, vals1[1], e1, el_dofs, 0.5 * lam1 * alpha)
-        scatter(fY, vals1[5], e1, el_dofs, 0.5 * lam1 * beta)
-        scatter(fY, vals1[4], e1, el_dofs, 0.5 * lam2)
-        if abs(dY) >= dY_small:
-            w = 0.5 / dY
-            scatter(eY, vals1[0], e1, el_dofs, w * lam1 * alpha)
-            scatter(eY, vals0[0], e0, el_dofs, -w * lam1 * alpha)
-            scatter(eY, vals1[4], e1, el_dofs, w * lam1 * beta)
-            scatter(eY, vals0[4], e0, el_dofs, -w * lam1 * beta)
-            scatter(eY, vals1[3], e1, el_dofs, w * lam2)
-            scatter(eY, vals0[3], e0, el_dofs, -w * lam2)
-        aY = kI + k * (G1Y * J1Y + G2Y * J2Y)
+        if it == 0:
+            # the Jacobian of the predictor serves the whole step (chord Newton): later
+            # iterations cost one banded solve each
+            J1Y, J2Y = contact_jacobian(F1f, vals1, e1, el_dofs, alpha, beta, Rbar, so,
+                                        J1q, J2q)
+            for i in range(n):
+                U1[i] = k * c1[i]
+                U2[i] = k * c2[i]
+                fY[i] = k * (c1[i] * J1Y + c2[i] * J2Y)
+                eY[i] = k * (G1Y * J1q[i] + G2Y * J2q[i])
+            # the multipliers act through shape functions that move with Y1 (geometric terms)
+            scatter(fY, vals1[1], e1, el_dofs, 0.5 * lam1 * alpha)
+            scatter(fY, vals1[5], e1, el_dofs, 0.5 * lam1 * beta)
+            scatter(fY, vals1[4], e1, el_dofs, 0.5 * lam2)
+            if abs(dY) >= dY_small:
+                w = 0.5 / dY
+                scatter(eY, vals1[0], e1, el_dofs, w * lam1 * alpha)
+                scatter(eY, vals0[0], e0, el_dofs, -w * lam1 * alpha)
+                scatter(eY, vals1[4], e1, el_dofs, w * lam1 * beta)
+                scatter(eY, vals0[4], e0, el_dofs, -w * lam1 * beta)
+                scatter(eY, vals1[3], e1, el_dofs, w * lam2)
+                scatter(eY, vals0[3], e0, el_dofs, -w * lam2)
+            aY = kI + k * (G1Y * J1Y + G2Y * J2Y)
         dYc = bordered_solve(LA, M > 0.0, U1, U2, J1q, J2q, Z1, Z2, fY, eY, aY, -rY,
-                             rq, z, wf, not prescribed)
+                             rq, z, wf, not prescribed, Gw, it > 0)
         dqmax = 0.0
         for i in range(n):
             dq[i] += z[i]
@@ -96,8 +101,8 @@ def newton_step(dt, Y, vY, q, vq, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed
 
 
 @jit
-def project_velocities(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q, prescribed, v0, M, Iy, M_band, LM, rq,
-             U1, U2, fY, Z1, Z2, wf, z, dv):
+def project_velocities(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q, prescribed, v0, M, Iy, M_band,
+                       LM, rq, U1, U2, fY, Z1, Z2, wf, z, dv):
     """D-orthogonal projection of the velocities onto those the kinematics ``J`` allows.
 
     Solves ``M_J x_dot+ = W^T D w-`` (formulation note, Sec. 3) with
@@ -107,6 +112,7 @@ def project_velocities(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q, prescribed, v0, M, 
     of the drive's impulse (prescribed motion; zero otherwise).
     """
     n = vq.shape[0]
+    Gw = np.zeros(6)
     band_matvec(M_band, vq, rq)
     for i in range(n):
         dv[i] = vq[i]
@@ -118,13 +124,13 @@ def project_velocities(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q, prescribed, v0, M, 
         for i in range(n):
             rq[i] -= fY[i] * v0
         bordered_solve(LM, M > 0.0, U1, U2, J1q, J2q, Z1, Z2, fY, fY, 0.0, 0.0, rq, z, wf,
-                       False)
+                       False, Gw, False)
         vYn = v0
     else:
         aY = Iy + M * (J1Y * J1Y + J2Y * J2Y)
         b1 = Iy * vY + M * (J1Y * vy1 + J2Y * vy2)
         vYn = bordered_solve(LM, M > 0.0, U1, U2, J1q, J2q, Z1, Z2, fY, fY, aY, b1, rq, z,
-                             wf, True)
+                             wf, True, Gw, False)
     for i in range(n):
         vq[i] = z[i]
         dv[i] -= z[i]  # old minus new

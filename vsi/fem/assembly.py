@@ -1,7 +1,9 @@
 """Assembly of a guideway into banded global matrices and the arrays the kernels read.
 
-DOF numbering: span by span, node by node, slots ``(w, w', w'', u, u')`` (bending deflection,
-slope, curvature; axial displacement and strain). Supports fix ``w``; ``u`` is fixed at
+DOF numbering: all bending DOFs first, then all axial ones (the two families are uncoupled
+in ``M_b`` and ``K``, so the band is that of one family: half-bandwidth 5 instead of 9 with
+interleaved slots), each span by span and node by node; slots ``(w, w', w'', u, u')``
+(bending deflection, slope, curvature; axial displacement and strain). Supports fix ``w``; ``u`` is fixed at
 ``S = 0`` (continuous) or at the start of every span (chain of simply supported spans).
 
 At an interior support of a ``continuous`` guideway the two spans share ``w'`` and ``u``; they
@@ -67,10 +69,18 @@ def number_dofs(guideway: Guideway, n_el: int) -> np.ndarray:
     node_dof = np.full((n_spans, n_el + 1, N_SLOTS), -1, dtype=np.int64)
     continuous = guideway.layout == "continuous"
     count = 0
+    for family in ((0, 1, 2), (3, 4)):
+        count = _number_family(guideway, n_el, node_dof, family, count)
+    return node_dof
+
+
+def _number_family(guideway, n_el, node_dof, slots, count) -> int:
+    n_spans = guideway.n_spans
+    continuous = guideway.layout == "continuous"
     for s in range(n_spans):
         for k in range(n_el + 1):
             at_support = k in (0, n_el)
-            for slot in range(N_SLOTS):
+            for slot in slots:
                 if slot == 0 and at_support:
                     continue  # w = 0 at every support
                 if slot == 3 and k == 0 and (s == 0 or not continuous):
@@ -80,7 +90,7 @@ def number_dofs(guideway: Guideway, n_el: int) -> np.ndarray:
                     continue
                 node_dof[s, k, slot] = count
                 count += 1
-    return node_dof
+    return count
 
 
 def _shared(guideway: Guideway, s: int, slot: int) -> bool:
@@ -102,9 +112,7 @@ def assemble(guideway: Guideway, elements_per_span: int) -> Mesh:
         for j in range(n_el):
             a, b = node_dof[s, j], node_dof[s, j + 1]
             el_dofs[s * n_el + j] = np.concatenate((a[:3], b[:3], a[3:], b[3:]))
-    valid = el_dofs >= 0
-    bw = int((np.where(valid, el_dofs, -1).max(axis=1)
-              - np.where(valid, el_dofs, n_dofs).min(axis=1)).max())
+    bw = max(_spread(el_dofs[:, :6]), _spread(el_dofs[:, 6:]))
     M_band = np.zeros((bw + 1, n_dofs))
     K_band = np.zeros((bw + 1, n_dofs))
     span_start = guideway.support_positions[:-1].copy()
@@ -119,12 +127,20 @@ def assemble(guideway: Guideway, elements_per_span: int) -> Mesh:
     return Mesh(guideway, n_el, n_dofs, span_start, span_end, h, el_dofs, M_band, K_band)
 
 
+def _spread(dofs: np.ndarray) -> int:
+    """Largest index distance between the free DOFs of one element (one family)."""
+    valid = dofs >= 0
+    hi = np.where(valid, dofs, -1).max(axis=1)
+    lo = np.where(valid, dofs, np.iinfo(np.int64).max).min(axis=1)
+    return int(np.where(hi >= 0, hi - lo, 0).max())
+
+
 def _scatter(band: np.ndarray, Ae: np.ndarray, dofs: np.ndarray) -> None:
     for a, i in enumerate(dofs):
         if i < 0:
             continue
         for b, j in enumerate(dofs):
-            if 0 <= j <= i:
+            if 0 <= j <= i and Ae[a, b] != 0.0:  # bending-axial blocks are zero
                 band[i - j, j] += Ae[a, b]
 
 
