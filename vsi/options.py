@@ -22,8 +22,11 @@ class SolverOptions:
         with ``f_ax`` the lowest axial frequency of the guideway (the highest physical
         frequency the vehicle excites strongly), ``h`` the shortest element and ``v0`` the
         entry speed: the period of that mode and the passage over one element are both
-        resolved. The integrator is unconditionally stable and conserves energy at any step,
-        so ``dt`` is an accuracy choice only.
+        resolved. The integrator is unconditionally stable and its steps conserve energy
+        exactly at any ``dt``; what ``energy_residual`` shows is the O(dt^2) correction that
+        makes the velocities consistent at each change of span, which grows with the contact's
+        stiffness relative to the vehicle (tiny for any physical vehicle, large only for,
+        e.g., a vehicle a hundred times heavier than its span).
     steps_per_period, steps_per_element : float
         The two resolutions of the default ``dt`` (defaults 64 and 128; with 16 elements per
         span they put the paper's velocity drops within 0.5 % of their converged values).
