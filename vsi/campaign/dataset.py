@@ -19,27 +19,19 @@ from ..io import write_parquet_atomic
 from .batch import cases_frame, spans_frame
 
 PARTITION_KEY = "n_spans"
-CAMPAIGN_UNITS = {
+#: Units of the campaign's input columns; result columns take theirs from ``vsi.UNITS``.
+INPUT_UNITS = {
     "entry_speed": "m/s", "mass": "kg", "rotary_inertia": "kg m^2", "wheel_radius": "m",
     "offset": "m", "force_x": "N", "force_y": "N", "torque": "N m", "span_length": "m",
     "n_spans": "1", "EI": "N m^2", "EA": "N", "mass_per_length": "kg/m", "damping_ratio": "1",
-    "exit_speed": "m/s", "velocity_ratio_exit": "1", "velocity_drop_pct": "%",
-    "energy_to_structure": "J", "energy_fraction": "1", "impact_energy_loss": "J",
-    "max_deflection": "m", "daf": "1", "max_contact_force_ratio": "1",
-    "min_contact_force_ratio": "1", "energy_residual": "1", "wall_time_s": "s",
-    "entry_kinetic_energy": "J", "min_speed": "m/s", "max_speed": "m/s", "traverse_time": "s",
-    "drive_work": "J", "static_max_deflection": "m", "f1_hz": "Hz", "speed_parameter": "1",
-    "contact_lost_at": "m", "span": "1", "speed_at_span_end": "m/s",
-    "cumulative_velocity_drop_pct": "%", "energy_to_structure_cumulative": "J",
-    "max_deflection_in_span": "m",
 }
 
 
 def units() -> dict[str, str]:
-    """Column units: the solver's own (``vsi.UNITS``) over the campaign's defaults."""
-    import vsi
+    """Column units: the campaign's inputs and the solver's results (``vsi.UNITS``)."""
+    from ..result import UNITS
 
-    return {**CAMPAIGN_UNITS, **getattr(vsi, "UNITS", {})}
+    return {**INPUT_UNITS, **UNITS}
 
 
 def write_batch(cases: pd.DataFrame, spans: pd.DataFrame, history: pd.DataFrame,
