@@ -38,7 +38,7 @@ RUNNING, EXITED, STALLED, DIVERGED, TIME_LIMIT, CONTACT_LOST = 0, 1, 2, 3, 4, 5
 
 # history columns written by the kernel
 (H_T, H_Y, H_YDOT, H_SPAN, H_U1C, H_U2C, H_MID, H_KV, H_KB, H_UB, H_WEXT, H_WDRV, H_WIMP,
- H_DISS, H_IMPACT, H_JUMP, H_FC1, H_FC2, H_YDDOT, H_P, H_Y1, H_Y2, H_DRIFT, H_ITER,
+ H_DISS, H_IMPACT, H_JUMP, H_FC1, H_FC2, H_VMID, H_P, H_Y1, H_Y2, H_DRIFT, H_ITER,
  H_NUMDISS, N_HIST) = range(26)
 
 # vehicle parameter vector
@@ -48,7 +48,7 @@ V_M, V_IY, V_TR, V_RBAR, V_F1, V_F2, V_ALPHA, V_BETA, V_SO, V_WHEEL, N_VEH = ran
  O_YSCALE, N_OPT) = range(11)
 # info vector returned
 (I_STATUS, I_NROWS, I_T, I_Y, I_EXIT_SPEED, I_E_STRUCT, I_LOST, I_LOST_AT, I_MIN_U2,
- I_FAIL_T, I_FIRST_LOSS_T, N_INFO) = range(12)
+ I_FAIL_T, N_INFO) = range(11)
 
 
 @jit
@@ -122,7 +122,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
             H_mid, M, Iy, vy1, vy2, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, 0.0)
     min_u2 = 0.0
     status = RUNNING
-    lost, lost_at, first_loss_t = False, np.nan, np.nan
+    lost, lost_at = False, np.nan
     fail_t = np.nan
     steps = 0
     dt = dt_nom
@@ -197,7 +197,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
         vy1 = 2.0 * (y1n - y1) / dt - vy1
         vy2 = 2.0 * (y2n - y2) / dt - vy2
         vY_new = v0 if prescribed else 2.0 * dY / dt - vY
-        Yddot = dY / dt  # midpoint velocity, differentiated below
+        v_mid = dY / dt  # midpoint velocity; Yddot at the nodes is formed from it
         P = 0.0
         if prescribed:
             P = G1Y * lam1 + G2Y * lam2 - TR
@@ -209,7 +209,6 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
             vq[i] = 2.0 * dq[i] / dt - vq[i]
             q[i] = q1[i]
         y1, y2 = y1n, y2n
-        vY_mid_prev = Yddot
         Y, vY, t = Y1, vY_new, t + dt
         steps += 1
         for f in range(6):
@@ -234,14 +233,13 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
         if F2 != 0.0 and is_wheel and fc2 / F2 < 0.0 and not lost:
             lost = True
             lost_at = Y - 0.5 * dY
-            first_loss_t = t - 0.5 * dt
         hist, nrow = _push(hist, nrow)
         _record(hist, nrow - 1, t, Y, vY, s, F0, q, vq, M_band, K_band, el_dofs, e_mid,
                 H_mid, M, Iy, vy1, vy2, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1, y2,
                 drift)
         hist[nrow - 1, H_FC1] = -lam1
         hist[nrow - 1, H_FC2] = fc2
-        hist[nrow - 1, H_YDDOT] = vY_mid_prev
+        hist[nrow - 1, H_VMID] = v_mid
         hist[nrow - 1, H_P] = P if prescribed else np.nan
         hist[nrow - 1, H_ITER] = it
         hist[nrow - 1, H_NUMDISS] = Numdiss
@@ -296,7 +294,6 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
     info[I_Y] = Y
     info[I_LOST] = 1.0 if lost else 0.0
     info[I_LOST_AT] = lost_at
-    info[I_FIRST_LOSS_T] = first_loss_t
     info[I_MIN_U2] = min_u2
     info[I_FAIL_T] = fail_t
     return hist, info, span_speed, span_energy, span_min_u2, span_impact
@@ -340,7 +337,7 @@ def _record(hist, r, t, Y, vY, s, F, q, vq, M_band, K_band, el_dofs, e_mid, H_mi
     row[H_JUMP] = Wjump
     row[H_FC1] = np.nan
     row[H_FC2] = np.nan
-    row[H_YDDOT] = np.nan
+    row[H_VMID] = np.nan
     row[H_P] = np.nan
     row[H_ITER] = 0
     row[H_Y1] = y1

@@ -67,7 +67,6 @@ def number_dofs(guideway: Guideway, n_el: int) -> np.ndarray:
     """``node_dof[s, k, slot]``: global DOF of slot of node ``k`` of span ``s`` (or ``-1``)."""
     n_spans = guideway.n_spans
     node_dof = np.full((n_spans, n_el + 1, N_SLOTS), -1, dtype=np.int64)
-    continuous = guideway.layout == "continuous"
     count = 0
     for family in ((0, 1, 2), (3, 4)):
         count = _number_family(guideway, n_el, node_dof, family, count)
