@@ -147,7 +147,8 @@ def _deflection_scale(guideway: Guideway, vehicle: Vehicle) -> float:
     """Static deflection scale (m) that sets Newton's tolerance on ``q``."""
     L = max(guideway.spans)
     w = abs(vehicle.force_y) * L**3 / (48.0 * min(guideway.EI))
-    w += abs(vehicle.force_x) * L / min(guideway.EA) + abs(vehicle.force_x) * vehicle.offset * L**2 / min(guideway.EI)
+    w += abs(vehicle.force_x) * L / min(guideway.EA)
+    w += abs(vehicle.force_x) * vehicle.offset * L**2 / min(guideway.EI)  # moment Rbar F1
     return max(w, 1e-9 * L)
 
 
@@ -202,7 +203,8 @@ def _history(h: np.ndarray, vehicle: Vehicle, v0: float) -> pd.DataFrame:
                - h[:, c.H_WIMP] + h[:, c.H_DISS] + h[:, c.H_IMPACT] - E0)
     return pd.DataFrame({
         "t": h[:, c.H_T], "Y": h[:, c.H_Y], "Ydot": h[:, c.H_YDOT],
-        "Yddot": _acceleration(h[:, c.H_T], h[:, c.H_VMID]), "span": h[:, c.H_SPAN].astype(np.int64),
+        "Yddot": _acceleration(h[:, c.H_T], h[:, c.H_VMID]),
+        "span": h[:, c.H_SPAN].astype(np.int64),
         "u2_contact": h[:, c.H_U2C], "u1_contact": h[:, c.H_U1C],
         "contact_force_x": _node_values(h[:, c.H_FC1]),
         "contact_force_y": _node_values(h[:, c.H_FC2]),

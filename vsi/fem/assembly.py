@@ -3,8 +3,9 @@
 DOF numbering: all bending DOFs first, then all axial ones (the two families are uncoupled
 in ``M_b`` and ``K``, so the band is that of one family: half-bandwidth 5 instead of 9 with
 interleaved slots), each span by span and node by node; slots ``(w, w', w'', u, u')``
-(bending deflection, slope, curvature; axial displacement and strain). Supports fix ``w``; ``u`` is fixed at
-``S = 0`` (continuous) or at the start of every span (chain of simply supported spans).
+(bending deflection, slope, curvature; axial displacement and strain). Supports fix ``w``;
+``u`` is fixed at ``S = 0`` (continuous) or at the start of every span (chain of simply
+supported spans).
 
 At an interior support of a ``continuous`` guideway the two spans share ``w'`` and ``u``; they
 share ``w''`` only if their ``EI`` agree and ``u'`` only if their ``EA`` agree (the moment
