@@ -7,6 +7,7 @@ from dataclasses import dataclass, fields
 from . import _validate as check
 
 CONTACT_ORDERS = ("linear", "second_order")
+FREE_SPANS = ("modal", "integrated")
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,12 @@ class SolverOptions:
     stop_on_contact_loss : bool
         End a ``wheel`` run when its vertical contact force changes sign (default False: the
         loss is flagged and the run continues).
+    free_spans : {"modal", "integrated"}
+        On a chain of simply supported spans: ``modal`` (default) steps only the span under
+        the vehicle and follows the spans it has left in their modes, so the cost per span
+        crossed does not grow with the number of spans; ``integrated`` steps every span at
+        every step. Both compute the same discrete solution (to round-off); the second is
+        there for checks. No effect on a continuous guideway.
     """
 
     elements_per_span: int = 16
@@ -60,6 +67,7 @@ class SolverOptions:
     newton_tol: float = 1e-10
     newton_max_iter: int = 25
     stop_on_contact_loss: bool = False
+    free_spans: str = "modal"
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -80,6 +88,7 @@ class SolverOptions:
              check.real("newton_tol", self.newton_tol, low=0.0, low_open=True, high=1e-3))
         set_(self, "newton_max_iter",
              check.integer("newton_max_iter", self.newton_max_iter, low=1, high=1000))
+        set_(self, "free_spans", check.choice("free_spans", self.free_spans, FREE_SPANS))
         if not isinstance(self.stop_on_contact_loss, bool):
             raise ValueError(f"stop_on_contact_loss = {self.stop_on_contact_loss!r}: "
                              "expected True or False")

@@ -15,7 +15,9 @@ import pandas as pd
 
 from . import _validate as check
 from .core import integrator as core
+from .core.free_spans import free_vibration
 from .fem.assembly import Mesh, assemble
+from .fem.modal import SpanModes, span_modes
 from .fem.shape import CUBIC_SCALE, CUBIC_TABLE, QUINTIC_SCALE, QUINTIC_TABLE, evaluate
 from .guideway import Guideway
 from .modes import _frequencies
@@ -30,6 +32,11 @@ MOTIONS = ("free", "prescribed")
 @functools.lru_cache(maxsize=64)
 def _mesh(guideway: Guideway, n_el: int) -> Mesh:
     return assemble(guideway, n_el)
+
+
+@functools.lru_cache(maxsize=64)
+def _span_modes(guideway: Guideway, n_el: int) -> SpanModes:
+    return span_modes(_mesh(guideway, n_el))
 
 
 @functools.lru_cache(maxsize=64)
@@ -102,14 +109,29 @@ def simulate(guideway: Guideway, vehicle: Vehicle, entry_speed: float,
     H_mid, e_mid = _midspan_basis(mesh)
     capacity = int(min(max_steps, 1.5 * L_total / (v0 * dt))) + 64
 
-    hist, info, span_speed, span_energy, span_min_u2, span_impact = core.integrate(
-        mesh.span_start, mesh.span_end, mesh.h, mesh.el_dofs, n_el,
+    chain = guideway.layout == "simply_supported" and guideway.n_spans > 1
+    modal = chain and opts.free_spans == "modal"
+    span_dofs = mesh.span_dofs if modal else np.tile([0, mesh.n_dofs], (guideway.n_spans, 1))
+    (hist, info, span_speed, span_energy, span_min_u2, span_impact, leave_row, q,
+     vq) = core.integrate(
+        mesh.span_start, mesh.span_end, mesh.h, mesh.el_dofs, n_el, span_dofs,
         QUINTIC_TABLE, QUINTIC_SCALE.astype(np.float64), CUBIC_TABLE,
         CUBIC_SCALE.astype(np.float64), _element_midpoint_values(mesh), e_mid, H_mid,
         mesh.M_band, mesh.K_band, a0, a1, veh, opt, capacity)
 
+    nrow = int(info[core.I_NROWS])
+    if modal:
+        sm = _span_modes(guideway, n_el)
+        low = free_vibration(hist, nrow, leave_row, mesh.span_dofs, sm.span_type, sm.Phi,
+                             sm.w2, sm.P_eval, sm.P_mid, q, vq, mesh.M_band, a0, a1,
+                             span_min_u2)
+        info[core.I_MIN_U2] = min(info[core.I_MIN_U2], low)
+        left = leave_row >= 0
+        span_energy[left] = hist[leave_row[left], core.H_KB] + hist[leave_row[left], core.H_UB]
+        if int(info[core.I_STATUS]) == core.EXITED:
+            info[core.I_E_STRUCT] = hist[nrow - 1, core.H_KB] + hist[nrow - 1, core.H_UB]
     status = STATUS_NAMES.get(int(info[core.I_STATUS]), "diverged")
-    history = _history(hist[: int(info[core.I_NROWS])], vehicle, v0)
+    history = _history(hist[:nrow], vehicle, v0)
     scale = max(vehicle.entry_kinetic_energy(v0), history["work_external"].abs().max(),
                 history["drive_work"].abs().max(), 1e-300)
     history["energy_residual"] = history["energy_residual"] / scale

@@ -1,9 +1,11 @@
 """Symmetric banded linear algebra in LAPACK lower-band storage ``band[i - j, j] = A[i, j]``.
 
-Cholesky ``A = L L^T`` costs ``O(n p^2)`` and a solve ``O(n p)`` for half-bandwidth ``p``;
-the vehicle adds a rank-two update (Sherman-Morrison-Woodbury) and a border for ``Y``
-(Schur complement), so a time step of a guideway of any length costs time linear in its
-DOF count.
+Every routine works on the diagonal block ``[lo, hi)`` of the matrix: on a chain of simply
+supported spans each span is one such block (there are no entries between blocks), so the
+time loop steps the span under the vehicle alone; on a continuous guideway the block is the
+whole matrix. Cholesky ``A = L L^T`` costs ``O(n p^2)`` and a solve ``O(n p)`` for
+half-bandwidth ``p``. The factor keeps the *reciprocal* of its diagonal in row 0, so that a
+solve has no divisions.
 """
 
 import numpy as np
@@ -12,112 +14,138 @@ from ._jit import jit
 
 
 @jit
-def band_matvec(band, x, out):
-    """``out = A x`` for symmetric ``A`` in lower-band form, ``band`` shape ``(p + 1, n)``."""
-    p1, n = band.shape
-    for i in range(n):
+def band_matvec(band, x, out, lo, hi):
+    """``out = A x`` on the block ``[lo, hi)`` (``band`` shape ``(p + 1, n)``)."""
+    p1 = band.shape[0]
+    for i in range(lo, hi):
         out[i] = band[0, i] * x[i]
     for d in range(1, p1):
-        for j in range(n - d):
+        for j in range(lo, hi - d):
             a = band[d, j]
             out[j + d] += a * x[j]
             out[j] += a * x[j + d]
 
 
 @jit
-def band_quadratic(band, x):
-    """``x^T A x``."""
-    p1, n = band.shape
+def band_pair_matvec(A, B, x, y, Ax, By, lo, hi):
+    """``Ax = A x`` and ``By = B y`` in one sweep over two bands of the same shape."""
+    p1 = A.shape[0]
+    for i in range(lo, hi):
+        Ax[i] = A[0, i] * x[i]
+        By[i] = B[0, i] * y[i]
+    for d in range(1, p1):
+        for j in range(lo, hi - d):
+            a = A[d, j]
+            b = B[d, j]
+            Ax[j + d] += a * x[j]
+            Ax[j] += a * x[j + d]
+            By[j + d] += b * y[j]
+            By[j] += b * y[j + d]
+
+
+@jit
+def band_quadratic(band, x, lo, hi):
+    """``x^T A x`` on the block ``[lo, hi)``."""
+    p1 = band.shape[0]
     s = 0.0
-    for i in range(n):
+    for i in range(lo, hi):
         s += band[0, i] * x[i] * x[i]
     for d in range(1, p1):
-        for j in range(n - d):
+        for j in range(lo, hi - d):
             s += 2.0 * band[d, j] * x[j] * x[j + d]
     return s
 
 
 @jit
-def band_cholesky(band, L):
-    """Factor ``A = L L^T`` into ``L`` (same storage); returns False if ``A`` is not SPD."""
-    p1, n = band.shape
+def band_cholesky(band, L, lo, hi):
+    """Factor the block ``[lo, hi)`` of ``A`` into ``L`` (same storage, row 0 holding
+    ``1 / L_jj``); returns False if the block is not positive definite."""
+    p1 = band.shape[0]
     p = p1 - 1
-    for j in range(n):
+    for j in range(lo, hi):
         for d in range(p1):
             L[d, j] = band[d, j]
-    for j in range(n):
+    for j in range(lo, hi):
         s = L[0, j]
-        for k in range(max(0, j - p), j):
+        for k in range(max(lo, j - p), j):
             s -= L[j - k, k] * L[j - k, k]
         if not s > 0.0:
             return False
-        dj = np.sqrt(s)
-        L[0, j] = dj
-        for i in range(j + 1, min(n, j + p1)):
+        rdj = 1.0 / np.sqrt(s)
+        L[0, j] = rdj
+        for i in range(j + 1, min(hi, j + p1)):
             s = L[i - j, j]
-            for k in range(max(0, i - p), j):
+            for k in range(max(lo, i - p), j):
                 s -= L[i - k, k] * L[j - k, k]
-            L[i - j, j] = s / dj
+            L[i - j, j] = s * rdj
     return True
 
 
 @jit
-def band_solve(L, b, x):
-    """Solve ``L L^T x = b`` with the factor of :func:`band_cholesky`; ``x`` may alias ``b``."""
-    p1, n = L.shape
-    p = p1 - 1
-    for i in range(n):
+def band_solve(L, b, x, lo, hi):
+    """Solve ``L L^T x = b`` on the block with the factor of :func:`band_cholesky`; ``x``
+    may alias ``b``."""
+    p = L.shape[0] - 1
+    for i in range(lo, hi):
         s = b[i]
-        for k in range(max(0, i - p), i):
+        for k in range(max(lo, i - p), i):
             s -= L[i - k, k] * x[k]
-        x[i] = s / L[0, i]
-    for i in range(n - 1, -1, -1):
+        x[i] = s * L[0, i]
+    for i in range(hi - 1, lo - 1, -1):
         s = x[i]
-        for k in range(i + 1, min(n, i + p1)):
+        for k in range(i + 1, min(hi, i + p + 1)):
             s -= L[k - i, i] * x[k]
-        x[i] = s / L[0, i]
+        x[i] = s * L[0, i]
 
 
 @jit
-def bordered_solve(L, use_u, U1, U2, V1, V2, Z1, Z2, f, e, a, b1, b2, z, wf, has_border,
-                   G, reuse):
-    """Solve ``[[a, e^T], [f, B]] [y; z] = [b1; b2]`` with ``B = A + U1 V1^T + U2 V2^T``.
+def bordered_solve(L, lo, hi, use_u, U1, U2, V1, V2, Z1, Z2, f, e, a, b1, b2, z, wf,
+                   has_border):
+    """Solve ``[[a, e^T], [f, B]] [y; z] = [b1; b2]`` with ``B = A + U1 V1^T + U2 V2^T`` on
+    the block ``[lo, hi)``.
 
-    ``L`` is the banded Cholesky factor of ``A``. Without a border only ``B z = b2`` is
-    solved. Returns ``y``; ``z`` receives the rest. ``Z1, Z2, wf`` and ``G`` (length 6) keep
-    what depends on the matrix alone: with ``reuse`` a further right-hand side costs one
-    banded solve (a chord-Newton iteration with a frozen Jacobian).
+    ``L`` is the banded Cholesky factor of ``A``: a rank-two update (Sherman-Morrison-Woodbury)
+    and a border (Schur complement) cost three more banded solves. Without a border only
+    ``B z = b2`` is solved. Returns ``y``; ``z`` receives the rest.
     """
-    if not reuse:
-        if has_border:
-            band_solve(L, f, wf)
-        if use_u:
-            band_solve(L, U1, Z1)
-            band_solve(L, U2, Z2)
-            G[0] = 1.0 + V1 @ Z1
-            G[1] = V1 @ Z2
-            G[2] = V2 @ Z1
-            G[3] = 1.0 + V2 @ Z2
-            G[4] = G[0] * G[3] - G[1] * G[2]
-            if has_border:
-                _woodbury(wf, Z1, Z2, V1, V2, G)
-        if has_border:
-            G[5] = a - e @ wf
-    band_solve(L, b2, z)
+    G = np.zeros(6)
+    if has_border:
+        band_solve(L, f, wf, lo, hi)
     if use_u:
-        _woodbury(z, Z1, Z2, V1, V2, G)
+        band_solve(L, U1, Z1, lo, hi)
+        band_solve(L, U2, Z2, lo, hi)
+        G[0] = 1.0 + _dot(V1, Z1, lo, hi)
+        G[1] = _dot(V1, Z2, lo, hi)
+        G[2] = _dot(V2, Z1, lo, hi)
+        G[3] = 1.0 + _dot(V2, Z2, lo, hi)
+        G[4] = G[0] * G[3] - G[1] * G[2]
+        if has_border:
+            _woodbury(wf, Z1, Z2, V1, V2, G, lo, hi)
+    band_solve(L, b2, z, lo, hi)
+    if use_u:
+        _woodbury(z, Z1, Z2, V1, V2, G, lo, hi)
     if not has_border:
         return 0.0
-    y = (b1 - e @ z) / G[5]
-    z -= wf * y
+    y = (b1 - _dot(e, z, lo, hi)) / (a - _dot(e, wf, lo, hi))
+    for i in range(lo, hi):
+        z[i] -= wf[i] * y
     return y
 
 
 @jit
-def _woodbury(w, Z1, Z2, V1, V2, G):
+def _dot(x, y, lo, hi):
+    s = 0.0
+    for i in range(lo, hi):
+        s += x[i] * y[i]
+    return s
+
+
+@jit
+def _woodbury(w, Z1, Z2, V1, V2, G, lo, hi):
     # w <- w - Z G^{-1} V^T w   (the Sherman-Morrison-Woodbury correction, rank two)
-    r1 = V1 @ w
-    r2 = V2 @ w
+    r1 = _dot(V1, w, lo, hi)
+    r2 = _dot(V2, w, lo, hi)
     s1 = (G[3] * r1 - G[1] * r2) / G[4]
     s2 = (-G[2] * r1 + G[0] * r2) / G[4]
-    w -= Z1 * s1 + Z2 * s2
+    for i in range(lo, hi):
+        w[i] -= Z1[i] * s1 + Z2[i] * s2

@@ -19,19 +19,26 @@ prescribed motion): the discrete energy balance closes to the Newton tolerance a
 size, and the scheme is second-order accurate and unconditionally stable. ``-lam`` is the
 contact force on the guideway at the midpoint of the step.
 
-Eliminating ``y`` and ``lam`` leaves a nonlinear system in ``(Y1, q1)``, solved by Newton:
-a banded matrix ``A = (2/dt^2 + a0/dt) M_b + (1/2 + a1/dt) K`` (factored once per step size)
-plus a rank-two update from the vehicle (Woodbury) and a border for ``Y`` (Schur
-complement), so each iteration costs four banded solves: time per step is linear in the
-number of structural coordinates.
+Eliminating ``y`` and ``lam`` leaves a nonlinear system in ``(Y1, q1)``. The structure is
+linear with the banded matrix ``A = (2/dt^2 + a0/dt) M_b + (1/2 + a1/dt) K`` (factored once
+per step size), and the contact touches it only on the DOFs of the elements under the
+contact point, so Newton runs on ``dY`` and those DOFs alone (:mod:`vsi.core.step`); a step
+costs one banded solve and two banded products: time per step is linear in the number of
+structural coordinates, with a small constant.
+
+On a chain of simply supported spans the spans do not interact: only the span under the
+vehicle is stepped (its DOF block ``span_dofs[s]``). The spans ahead are at rest; a span left
+behind keeps, in ``q`` and ``vq``, its state at the instant the vehicle left it, and its
+energy enters the ledger as that constant (columns ``H_KBF``, ``H_UBF``) until
+:mod:`vsi.core.free_spans` replaces it by the span's free vibration.
 """
 
 import numpy as np
 
 from ._jit import jit
-from .banded import band_cholesky, band_quadratic
+from .banded import band_cholesky, band_pair_matvec, band_quadratic, band_solve
 from .kinematics import contact_jacobian, contact_position, field_values, point_basis
-from .step import newton_step, project_velocities
+from .step import inverse_columns, neighbourhood, newton_step, project_velocities
 
 # status codes (mapped to names and messages in vsi.result)
 RUNNING, EXITED, STALLED, DIVERGED, TIME_LIMIT, CONTACT_LOST = 0, 1, 2, 3, 4, 5
@@ -39,7 +46,7 @@ RUNNING, EXITED, STALLED, DIVERGED, TIME_LIMIT, CONTACT_LOST = 0, 1, 2, 3, 4, 5
 # history columns written by the kernel
 (H_T, H_Y, H_YDOT, H_SPAN, H_U1C, H_U2C, H_MID, H_KV, H_KB, H_UB, H_WEXT, H_WDRV, H_WIMP,
  H_DISS, H_IMPACT, H_JUMP, H_FC1, H_FC2, H_VMID, H_P, H_Y1, H_Y2, H_DRIFT, H_ITER,
- H_NUMDISS, N_HIST) = range(26)
+ H_NUMDISS, H_KBF, H_UBF, N_HIST) = range(28)
 
 # vehicle parameter vector
 V_M, V_IY, V_TR, V_RBAR, V_F1, V_F2, V_ALPHA, V_BETA, V_SO, V_WHEEL, N_VEH = range(11)
@@ -50,12 +57,20 @@ V_M, V_IY, V_TR, V_RBAR, V_F1, V_F2, V_ALPHA, V_BETA, V_SO, V_WHEEL, N_VEH = ran
 (I_STATUS, I_NROWS, I_T, I_Y, I_EXIT_SPEED, I_E_STRUCT, I_LOST, I_LOST_AT, I_MIN_U2,
  I_FAIL_T, N_INFO) = range(11)
 
+# largest number of elements one step may visit (the neighbourhood D of vsi.core.step)
+MAX_LOCAL_ELEMENTS = 8
+
 
 @jit
-def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mid, H_mid,
-              M_band, K_band, a0, a1, veh, opt, hist_capacity):
-    """Run one crossing. Returns ``(hist, info, span_speed, span_energy, span_min_u2,
-    span_impact)``; ``hist`` has ``info[I_NROWS]`` valid rows of ``N_HIST`` columns."""
+def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, qt, qs, ct, cs, Hmid, e_mid,
+              H_mid, M_band, K_band, a0, a1, veh, opt, hist_capacity):
+    """Run one crossing.
+
+    Returns ``(hist, info, span_speed, span_energy, span_min_u2, span_impact, leave_row, q,
+    vq)``: ``hist`` has ``info[I_NROWS]`` valid rows of ``N_HIST`` columns; ``leave_row[s]``
+    is the row recorded just after the vehicle left span ``s`` (``-1`` if it did not);
+    ``q, vq`` the final structural state (on a chain: each span's state when it was left).
+    """
     n_spans = span_start.shape[0]
     n = M_band.shape[1]
     M, Iy, TR, Rbar = veh[V_M], veh[V_IY], veh[V_TR], veh[V_RBAR]
@@ -65,6 +80,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
     max_steps, tol, max_it = int(opt[O_MAXSTEPS]), opt[O_TOL], int(opt[O_MAXIT])
     stop_on_loss, prescribed = opt[O_STOPLOSS] > 0.5, opt[O_PRESCRIBED] > 0.5
     q_scale, Y_scale = opt[O_QSCALE], opt[O_YSCALE]
+    damped = a0 > 0.0 or a1 > 0.0
 
     hist = np.empty((hist_capacity, N_HIST))
     info = np.full(N_INFO, np.nan)
@@ -72,12 +88,14 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
     span_energy = np.full(n_spans, np.nan)
     span_min_u2 = np.zeros(n_spans)
     span_impact = np.zeros(n_spans)
+    leave_row = np.full(n_spans, -1, dtype=np.int64)
 
     # state
     q = np.zeros(n)
     vq = np.zeros(n)
     Y, vY, t = 0.0, v0, 0.0
     s = 0
+    lo, hi = span_dofs[0, 0], span_dofs[0, 1]
     vals0 = np.zeros((6, 10))
     vals1 = np.zeros((6, 10))
     F0 = np.zeros(6)
@@ -90,36 +108,65 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
     y1, y2 = Y + g1, Rbar + g2
     vy1, vy2 = v0, 0.0  # the beam is at rest: ydot = (Ydot, 0)
     Wext = Wdrv = Wimp = Diss = Impact = Wjump = Numdiss = Wnum = 0.0
+    KB = UB = KBF = UBF = 0.0  # structure energy: stepped block, spans left behind
 
-    # work vectors
+    # work vectors on the whole structure
+    Mv = np.zeros(n)
+    Kq = np.zeros(n)
+    dfree = np.zeros(n)
     dq = np.zeros(n)
-    q1 = np.zeros(n)
-    qbar = np.zeros(n)
-    bn = np.zeros(n)
-    tmp = np.zeros(n)
+    unit = np.zeros(n)
+    Jw1 = np.zeros(n)
+    Jw2 = np.zeros(n)
     rq = np.zeros(n)
-    c1 = np.zeros(n)
-    c2 = np.zeros(n)
-    J1q = np.zeros(n)
-    J2q = np.zeros(n)
     U1 = np.zeros(n)
     U2 = np.zeros(n)
-    fY = np.zeros(n)
-    eY = np.zeros(n)
-    Z1 = np.zeros(n)
-    Z2 = np.zeros(n)
-    wf = np.zeros(n)
-    z = np.zeros(n)
+    fYw = np.zeros(n)
+    Z1w = np.zeros(n)
+    Z2w = np.zeros(n)
+    wfw = np.zeros(n)
+    zw = np.zeros(n)
+    dvw = np.zeros(n)
     A_band = np.empty_like(M_band)
     LA = np.empty_like(M_band)
     LM = np.empty_like(M_band)
-    band_cholesky(M_band, LM)
-    dt_fact = -1.0
+    band_cholesky(M_band, LM, 0, n)  # block by block on a chain (no entries between blocks)
+    dt_fact, lo_fact = -1.0, -1
+    # the neighbourhood D of the contact point and the block W of A^-1 (vsi.core.step)
+    n_loc_max = min(MAX_LOCAL_ELEMENTS, n_el)
+    maxD = 5 * n_loc_max + 5
+    Dg = np.zeros(maxD, dtype=np.int64)
+    Dg_old = np.zeros(maxD, dtype=np.int64)
+    el_loc = np.zeros((n_loc_max, 10), dtype=np.int64)
+    Wt = np.zeros((maxD, n))
+    W_old = np.zeros((maxD, n))
+    WDD = np.zeros((maxD, maxD))
+    nD, nD_old, D_lo, D_n, W_ok, wmax = 0, 0, -1, 0, False, 0.0
+    qD = np.zeros(maxD)
+    vqD = np.zeros(maxD)
+    dfD = np.zeros(maxD)
+    p = np.zeros(maxD)
+    c1 = np.zeros(maxD)
+    c2 = np.zeros(maxD)
+    gam = np.zeros(maxD)
+    gl = np.zeros(maxD)
+    U1l = np.zeros(maxD)
+    U2l = np.zeros(maxD)
+    J1q = np.zeros(maxD)
+    J2q = np.zeros(maxD)
+    fY = np.zeros(maxD)
+    eY = np.zeros(maxD)
+    Z1 = np.zeros(maxD)
+    Z2 = np.zeros(maxD)
+    wf = np.zeros(maxD)
+    rp = np.zeros(maxD)
+    q1D = np.zeros(maxD)
+    qbD = np.zeros(maxD)
 
     nrow = 0
     hist, nrow = _push(hist, nrow)
-    _record(hist, nrow - 1, t, Y, vY, s, F0, q, vq, M_band, K_band, el_dofs, e_mid,
-            H_mid, M, Iy, vy1, vy2, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, 0.0)
+    _record(hist, nrow - 1, t, Y, vY, s, F0, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
+            KB, UB, KBF, UBF, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, 0.0)
     min_u2 = 0.0
     status = RUNNING
     lost, lost_at = False, np.nan
@@ -147,20 +194,41 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
         dY = 0.0
         dt_prev, Y_prev = 0.0, Y
         for attempt in range(60):
-            if dt != dt_fact:
+            if dt != dt_fact or lo != lo_fact:
                 for d in range(M_band.shape[0]):
-                    for j in range(n):
+                    for j in range(lo, hi):
                         A_band[d, j] = ((2.0 / dt**2 + a0 / dt) * M_band[d, j]
                                         + (0.5 + a1 / dt) * K_band[d, j])
-                if not band_cholesky(A_band, LA):
+                if not band_cholesky(A_band, LA, lo, hi):
                     break
-                dt_fact = dt
+                dt_fact, lo_fact = dt, lo
+                W_ok = False
+            # free response of the structure over the step, and the elements it may visit
+            for i in range(lo, hi):
+                dfree[i] = 2.0 / dt * Mv[i] - Kq[i]
+            band_solve(LA, dfree, dfree, lo, hi)
+            last = (s + 1) * n_el - 1
+            reach = int(1.5 * max(speed, 0.0) * dt / h[s]) + 2
+            n_loc = min(reach, n_loc_max, last - e0 + 1)
+            if not (W_ok and e0 == D_lo and n_loc == D_n):
+                Dg, Dg_old = Dg_old, Dg
+                Wt, W_old = W_old, Wt
+                nD_old = nD
+                nD = neighbourhood(e0, n_loc, el_dofs, Dg, el_loc)
+                wmax = inverse_columns(LA, lo, hi, Dg, nD, Dg_old, nD_old, W_ok, W_old, Wt,
+                                       WDD, unit)
+                D_lo, D_n, W_ok = e0, n_loc, True
+            for a in range(nD):
+                i = Dg[a]
+                qD[a] = q[i]
+                vqD[a] = vq[i]
+                dfD[a] = dfree[i]
             conv, it, e1, dY, lam1, lam2, G1Y, G2Y = newton_step(
-                dt, Y, vY, q, vq, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
-                span_start, h, n_el, n_spans, qt, qs, ct, cs, el_dofs, M_band, K_band,
-                A_band, LA, M, Iy, TR, Rbar, F1, F2, alpha, beta, so, tol, max_it,
-                q_scale, Y_scale, vals1, F1f, Fb0, Fb1, dq, q1, qbar, bn, tmp, rq, c1, c2,
-                J1q, J2q, U1, U2, fY, eY, Z1, Z2, wf, z)
+                dt, Y, vY, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
+                span_start, h, n_el, n_spans, qt, qs, ct, cs, D_lo, D_n, el_loc, nD,
+                qD, vqD, dfD, WDD, wmax, M, Iy, TR, Rbar, F1, F2, alpha, beta, so, tol,
+                max_it, q_scale, Y_scale, vals1, F1f, Fb0, Fb1, p, c1, c2, gam, gl, U1l,
+                U2l, J1q, J2q, fY, eY, Z1, Z2, wf, rp, q1D, qbD)
             if not conv:
                 if halvings >= 6:
                     break
@@ -190,7 +258,14 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
             fail_t = t
             break
 
-        # accept the step
+        # accept the step: the structure's increment on its whole block
+        for i in range(lo, hi):
+            dq[i] = dfree[i]
+        for a in range(nD):
+            ga = gl[a]
+            if ga != 0.0:
+                for i in range(lo, hi):
+                    dq[i] -= ga * Wt[a, i]
         Y1 = Y + dY
         g1, g2 = contact_position(F1f, alpha, beta, Rbar, so)
         y1n, y2n = Y1 + g1, Rbar + g2
@@ -202,12 +277,13 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
         if prescribed:
             P = G1Y * lam1 + G2Y * lam2 - TR
             Wdrv += P * dY
-        if a0 > 0.0 or a1 > 0.0:
-            Diss += (a0 * band_quadratic(M_band, dq) + a1 * band_quadratic(K_band, dq)) / dt
+        if damped:
+            Diss += (a0 * band_quadratic(M_band, dq, lo, hi)
+                     + a1 * band_quadratic(K_band, dq, lo, hi)) / dt
         Wext += F1 * (y1n - y1) + F2 * (y2n - y2) + TR * dY
-        for i in range(n):
+        for i in range(lo, hi):
             vq[i] = 2.0 * dq[i] / dt - vq[i]
-            q[i] = q1[i]
+            q[i] += dq[i]
         y1, y2 = y1n, y2n
         Y, vY, t = Y1, vY_new, t + dt
         steps += 1
@@ -215,36 +291,48 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
             F0[f] = F1f[f]
         vals0[:, :] = vals1
         e0 = e1
+        band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
         # the midpoint rule leaves the node velocities off the velocity constraint by an
         # alternating O(dt^2) error (the state stays second-order accurate and the energy
         # exact); it is measured here and removed only where the kinematics change
-        J1Y, J2Y = contact_jacobian(F0, vals0, e0, el_dofs, alpha, beta, Rbar, so, J1q, J2q)
-        drift = max(abs(vy1 - J1Y * vY - J1q @ vq), abs(vy2 - J2Y * vY - J2q @ vq))
+        J1Y, J2Y = contact_jacobian(F0, vals0, e0 - D_lo, el_loc, alpha, beta, Rbar, so,
+                                    J1q, J2q)
+        r1 = vy1 - J1Y * vY
+        r2 = vy2 - J2Y * vY
+        for a in range(nD):
+            r1 -= J1q[a] * vq[Dg[a]]
+            r2 -= J2q[a] * vq[Dg[a]]
+        drift = max(abs(r1), abs(r2))
         if landing:
             # at a span end, first make the velocities consistent with the kinematics they
             # leave; this O(dt^2) correction is numerical, not booked: energy_residual shows it
-            vY, vy1, vy2, loss, drive = project_velocities(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q,
-                                                 prescribed, v0, M, Iy, M_band, LM, rq, U1,
-                                                 U2, fY, Z1, Z2, wf, z, tmp)
+            _to_block(J1q, J2q, Dg, nD, Jw1, Jw2, lo, hi)
+            vY, vy1, vy2, loss, drive = project_velocities(
+                vY, vq, vy1, vy2, J1Y, J2Y, Jw1, Jw2, prescribed, v0, M, Iy, M_band, LM, lo,
+                hi, rq, U1, U2, fYw, Z1w, Z2w, wfw, zw, dvw)
             Numdiss += loss
             Wnum += drive
+            band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
+        KB, UB = _energies(vq, Mv, q, Kq, lo, hi)
 
         fc2 = -lam2
         if F2 != 0.0 and is_wheel and fc2 / F2 < 0.0 and not lost:
             lost = True
             lost_at = Y - 0.5 * dY
         hist, nrow = _push(hist, nrow)
-        _record(hist, nrow - 1, t, Y, vY, s, F0, q, vq, M_band, K_band, el_dofs, e_mid,
-                H_mid, M, Iy, vy1, vy2, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1, y2,
-                drift)
-        hist[nrow - 1, H_FC1] = -lam1
-        hist[nrow - 1, H_FC2] = fc2
-        hist[nrow - 1, H_VMID] = v_mid
-        hist[nrow - 1, H_P] = P if prescribed else np.nan
-        hist[nrow - 1, H_ITER] = it
-        hist[nrow - 1, H_NUMDISS] = Numdiss
-        min_u2 = min(min_u2, _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, F0[3], s))
-        if not (np.isfinite(Y) and np.isfinite(vY) and np.isfinite(q).all()):
+        _record(hist, nrow - 1, t, Y, vY, s, F0, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
+                KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1, y2, drift)
+        row = hist[nrow - 1]
+        row[H_FC1] = -lam1
+        row[H_FC2] = fc2
+        row[H_VMID] = v_mid
+        row[H_P] = P if prescribed else np.nan
+        row[H_ITER] = it
+        row[H_NUMDISS] = Numdiss
+        el_lo, el_hi = _block_elements(span_dofs, s, n, n_el, el_dofs.shape[0])
+        min_u2 = min(min_u2, _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, F0[3], s,
+                                             el_lo, el_hi))
+        if not (np.isfinite(Y) and np.isfinite(vY) and np.isfinite(KB + UB)):
             status = DIVERGED
             fail_t = t
             break
@@ -259,13 +347,19 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
             # change of span: a perfectly plastic impact onto the next kinematics
             span_speed[s] = vY
             s_new = s + 1
+            if s_new < n_spans and span_dofs[s_new, 0] != lo:
+                # a chain: the span just left vibrates on its own from now on
+                KBF += KB
+                UBF += UB
+                lo, hi = span_dofs[s_new, 0], span_dofs[s_new, 1]
+                band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
             e0 = point_basis(Y, s_new, span_start, h, n_el, n_spans, qt, qs, ct, cs, vals0)
             field_values(vals0, e0, el_dofs, q, F0)
             J1Y, J2Y = contact_jacobian(F0, vals0, e0, el_dofs, alpha, beta, Rbar, so,
-                                        J1q, J2q)
-            vY, vy1, vy2, carnot, drive = project_velocities(vY, vq, vy1, vy2, J1Y, J2Y, J1q, J2q,
-                                                   prescribed, v0, M, Iy, M_band, LM, rq,
-                                                   U1, U2, fY, Z1, Z2, wf, z, tmp)
+                                        Jw1, Jw2)
+            vY, vy1, vy2, carnot, drive = project_velocities(
+                vY, vq, vy1, vy2, J1Y, J2Y, Jw1, Jw2, prescribed, v0, M, Iy, M_band, LM, lo,
+                hi, rq, U1, U2, fYw, Z1w, Z2w, wfw, zw, dvw)
             Wimp += drive
             Impact += carnot
             span_impact[s] = carnot
@@ -275,14 +369,18 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
             Wjump += jump
             Wext += jump
             y1, y2 = y1n, y2n
-            e_struct = 0.5 * (band_quadratic(M_band, vq) + band_quadratic(K_band, q))
+            band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
+            KB, UB = _energies(vq, Mv, q, Kq, lo, hi)
+            e_struct = KB + UB + KBF + UBF
             span_energy[s] = e_struct
             s = s_new
             hist, nrow = _push(hist, nrow)
-            _record(hist, nrow - 1, t, Y, vY, s, F0, q, vq, M_band, K_band, el_dofs, e_mid,
-                    H_mid, M, Iy, vy1, vy2, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1,
+            _record(hist, nrow - 1, t, Y, vY, s, F0, q, el_dofs, e_mid, H_mid, M, Iy, vy1,
+                    vy2, KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1,
                     y2, 0.0)
             hist[nrow - 1, H_NUMDISS] = Numdiss
+            leave_row[s - 1] = nrow - 1
+            W_ok = False
             if s == n_spans:
                 status = EXITED
                 info[I_EXIT_SPEED] = span_speed[n_spans - 1]
@@ -296,7 +394,35 @@ def integrate(span_start, span_end, h, el_dofs, n_el, qt, qs, ct, cs, Hmid, e_mi
     info[I_LOST_AT] = lost_at
     info[I_MIN_U2] = min_u2
     info[I_FAIL_T] = fail_t
-    return hist, info, span_speed, span_energy, span_min_u2, span_impact
+    return hist, info, span_speed, span_energy, span_min_u2, span_impact, leave_row, q, vq
+
+
+@jit
+def _energies(vq, Mv, q, Kq, lo, hi):
+    # kinetic and strain energy of the block from the products already formed
+    kb = ub = 0.0
+    for i in range(lo, hi):
+        kb += vq[i] * Mv[i]
+        ub += q[i] * Kq[i]
+    return 0.5 * kb, 0.5 * ub
+
+
+@jit
+def _to_block(J1q, J2q, Dg, nD, Jw1, Jw2, lo, hi):
+    # a row vector on the neighbourhood D as a vector on the block [lo, hi)
+    Jw1[lo:hi] = 0.0
+    Jw2[lo:hi] = 0.0
+    for a in range(nD):
+        Jw1[Dg[a]] = J1q[a]
+        Jw2[Dg[a]] = J2q[a]
+
+
+@jit
+def _block_elements(span_dofs, s, n, n_el, n_elements):
+    # elements of the stepped block: the span on a chain, every element otherwise
+    if span_dofs[s, 0] == 0 and span_dofs[s, 1] == n:
+        return 0, n_elements
+    return s * n_el, (s + 1) * n_el
 
 
 @jit
@@ -310,8 +436,8 @@ def _push(hist, nrow):
 
 
 @jit
-def _record(hist, r, t, Y, vY, s, F, q, vq, M_band, K_band, el_dofs, e_mid, H_mid, M, Iy,
-            vy1, vy2, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, drift):
+def _record(hist, r, t, Y, vY, s, F, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2, KB, UB, KBF,
+            UBF, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, drift):
     """Write the node values of one history row."""
     row = hist[r]
     row[H_T] = t
@@ -327,8 +453,10 @@ def _record(hist, r, t, Y, vY, s, F, q, vq, M_band, K_band, el_dofs, e_mid, H_mi
             mid += H_mid[k] * q[i]
     row[H_MID] = mid
     row[H_KV] = 0.5 * (M * (vy1 * vy1 + vy2 * vy2) + Iy * vY * vY)
-    row[H_KB] = 0.5 * band_quadratic(M_band, vq)
-    row[H_UB] = 0.5 * band_quadratic(K_band, q)
+    row[H_KB] = KB + KBF
+    row[H_UB] = UB + UBF
+    row[H_KBF] = KBF
+    row[H_UBF] = UBF
     row[H_WEXT] = Wext
     row[H_WDRV] = Wdrv
     row[H_WIMP] = Wimp
@@ -347,11 +475,11 @@ def _record(hist, r, t, Y, vY, s, F, q, vq, M_band, K_band, el_dofs, e_mid, H_mi
 
 
 @jit
-def _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, u2_contact, s):
-    """Smallest (most downward) ``u2`` at nodes, element midpoints and the contact point."""
-    n_elements = el_dofs.shape[0]
+def _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, u2_contact, s, el_lo, el_hi):
+    """Smallest (most downward) ``u2`` at the nodes and element midpoints of elements
+    ``el_lo .. el_hi - 1`` and at the contact point."""
     low = 0.0
-    for e in range(n_elements):
+    for e in range(el_lo, el_hi):
         sp = e // n_el
         ia = el_dofs[e, 0]
         wa = q[ia] if ia >= 0 else 0.0

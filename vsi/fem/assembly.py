@@ -1,8 +1,11 @@
 """Assembly of a guideway into banded global matrices and the arrays the kernels read.
 
-DOF numbering: all bending DOFs first, then all axial ones (the two families are uncoupled
+DOF numbering: the bending DOFs first, then the axial ones (the two families are uncoupled
 in ``M_b`` and ``K``, so the band is that of one family: half-bandwidth 5 instead of 9 with
-interleaved slots), each span by span and node by node; slots ``(w, w', w'', u, u')``
+interleaved slots), each span by span and node by node; a ``continuous`` guideway numbers
+each family over the whole guideway, a ``simply_supported`` chain numbers span by span (its
+bending DOFs, then its axial ones), so that each span's coordinates form one contiguous
+block ``span_dofs[s]``, which the time loop can step alone; slots ``(w, w', w'', u, u')``
 (bending deflection, slope, curvature; axial displacement and strain). Supports fix ``w``;
 ``u`` is fixed at ``S = 0`` (continuous) or at the start of every span (chain of simply
 supported spans).
@@ -43,6 +46,9 @@ class Mesh:
         ``(w_a, w'_a, w''_a, w_b, w'_b, w''_b, u_a, u'_a, u_b, u'_b)``.
     M_band, K_band : ndarray, shape (bw + 1, n_dofs)
         Beam mass ``M_b`` and stiffness ``K`` in lower-band form.
+    span_dofs : ndarray of int64, shape (n_spans, 2)
+        ``[first, end)`` of the contiguous DOF block of each span of a chain; ``[0, n_dofs)``
+        for every span of a continuous guideway (its spans share DOFs).
     """
 
     guideway: Guideway
@@ -54,6 +60,7 @@ class Mesh:
     el_dofs: np.ndarray
     M_band: np.ndarray
     K_band: np.ndarray
+    span_dofs: np.ndarray
 
     @property
     def bandwidth(self) -> int:
@@ -69,15 +76,19 @@ def number_dofs(guideway: Guideway, n_el: int) -> np.ndarray:
     n_spans = guideway.n_spans
     node_dof = np.full((n_spans, n_el + 1, N_SLOTS), -1, dtype=np.int64)
     count = 0
-    for family in ((0, 1, 2), (3, 4)):
-        count = _number_family(guideway, n_el, node_dof, family, count)
+    if guideway.layout == "continuous":
+        for family in ((0, 1, 2), (3, 4)):
+            count = _number_family(guideway, n_el, node_dof, family, count, range(n_spans))
+    else:
+        for s in range(n_spans):
+            for family in ((0, 1, 2), (3, 4)):
+                count = _number_family(guideway, n_el, node_dof, family, count, [s])
     return node_dof
 
 
-def _number_family(guideway, n_el, node_dof, slots, count) -> int:
-    n_spans = guideway.n_spans
+def _number_family(guideway, n_el, node_dof, slots, count, spans) -> int:
     continuous = guideway.layout == "continuous"
-    for s in range(n_spans):
+    for s in spans:
         for k in range(n_el + 1):
             at_support = k in (0, n_el)
             for slot in slots:
@@ -124,7 +135,15 @@ def assemble(guideway: Guideway, elements_per_span: int) -> Mesh:
         for j in range(n_el):
             _scatter(M_band, Me, el_dofs[s * n_el + j])
             _scatter(K_band, Ke, el_dofs[s * n_el + j])
-    return Mesh(guideway, n_el, n_dofs, span_start, span_end, h, el_dofs, M_band, K_band)
+    span_dofs = np.empty((n_spans, 2), dtype=np.int64)
+    for s in range(n_spans):
+        if guideway.layout == "continuous":
+            span_dofs[s] = 0, n_dofs
+        else:
+            used = node_dof[s][node_dof[s] >= 0]
+            span_dofs[s] = used.min(), used.max() + 1
+    return Mesh(guideway, n_el, n_dofs, span_start, span_end, h, el_dofs, M_band, K_band,
+                span_dofs)
 
 
 def _spread(dofs: np.ndarray) -> int:
