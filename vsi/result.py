@@ -3,8 +3,7 @@ a summary and the time history."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
+import numpy as np
 import pandas as pd
 
 STATUS_NAMES = {1: "exited", 2: "stalled", 3: "diverged", 4: "time_limit", 5: "contact_lost"}
@@ -32,7 +31,6 @@ UNITS = {
 }
 
 
-@dataclass
 class SimulationResult:
     """Outcome of :func:`vsi.simulate`.
 
@@ -48,7 +46,8 @@ class SimulationResult:
     summary : dict
         Scalar results (see ``vsi.UNITS`` for units); NaN where a run did not get there.
     history : pandas.DataFrame
-        One row per step (two rows, before and after, at each change of span).
+        One row per step (two rows, before and after, at each change of span). Built on
+        first access (for a short run that costs about as much as the run itself).
     spans : pandas.DataFrame
         One row per span: ``span`` (from 1), ``speed_at_span_end`` (before the change of
         span), ``cumulative_velocity_drop_pct``, ``energy_to_structure_cumulative`` (beam
@@ -56,13 +55,31 @@ class SimulationResult:
         ``impact_energy_loss``.
     """
 
-    status: str
-    message: str
-    summary: dict = field(repr=False)
-    history: pd.DataFrame = field(repr=False)
-    spans: pd.DataFrame = field(repr=False)
+    def __init__(self, status: str, message: str, summary: dict,
+                 history: dict[str, np.ndarray] | pd.DataFrame,
+                 spans: dict[str, np.ndarray] | pd.DataFrame):
+        self.status = status
+        self.message = message
+        self.summary = summary
+        self._history = history
+        self._spans = spans
+
+    @property
+    def history(self) -> pd.DataFrame:
+        if not isinstance(self._history, pd.DataFrame):
+            self._history = pd.DataFrame(self._history)
+        return self._history
+
+    @property
+    def spans(self) -> pd.DataFrame:
+        if not isinstance(self._spans, pd.DataFrame):
+            self._spans = pd.DataFrame(self._spans)
+        return self._spans
 
     @property
     def success(self) -> bool:
         """True when the vehicle crossed the whole guideway."""
         return self.status == "exited"
+
+    def __repr__(self) -> str:
+        return f"SimulationResult(status={self.status!r}, message={self.message!r})"

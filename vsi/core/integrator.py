@@ -62,7 +62,7 @@ MAX_LOCAL_ELEMENTS = 8
 
 
 @jit
-def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, qt, qs, ct, cs, Hmid, e_mid,
+def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_mid,
               H_mid, M_band, K_band, a0, a1, veh, opt, hist_capacity):
     """Run one crossing.
 
@@ -102,7 +102,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, qt, qs, ct, cs,
     F1f = np.zeros(6)
     Fb0 = np.zeros(6)
     Fb1 = np.zeros(6)
-    e0 = point_basis(Y, s, span_start, h, n_el, n_spans, qt, qs, ct, cs, vals0)
+    e0 = point_basis(Y, s, span_start, h, n_el, n_spans, table, vals0)
     field_values(vals0, e0, el_dofs, q, F0)
     g1, g2 = contact_position(F0, alpha, beta, Rbar, so)
     y1, y2 = Y + g1, Rbar + g2
@@ -225,7 +225,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, qt, qs, ct, cs,
                 dfD[a] = dfree[i]
             conv, it, e1, dY, lam1, lam2, G1Y, G2Y = newton_step(
                 dt, Y, vY, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
-                span_start, h, n_el, n_spans, qt, qs, ct, cs, D_lo, D_n, el_loc, nD,
+                span_start, h, n_el, n_spans, table, D_lo, D_n, el_loc, nD,
                 qD, vqD, dfD, WDD, wmax, M, Iy, TR, Rbar, F1, F2, alpha, beta, so, tol,
                 max_it, q_scale, Y_scale, vals1, F1f, Fb0, Fb1, p, c1, c2, gam, gl, U1l,
                 U2l, J1q, J2q, fY, eY, Z1, Z2, wf, rp, q1D, qbD)
@@ -353,7 +353,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, qt, qs, ct, cs,
                 UBF += UB
                 lo, hi = span_dofs[s_new, 0], span_dofs[s_new, 1]
                 band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
-            e0 = point_basis(Y, s_new, span_start, h, n_el, n_spans, qt, qs, ct, cs, vals0)
+            e0 = point_basis(Y, s_new, span_start, h, n_el, n_spans, table, vals0)
             field_values(vals0, e0, el_dofs, q, F0)
             J1Y, J2Y = contact_jacobian(F0, vals0, e0, el_dofs, alpha, beta, Rbar, so,
                                         Jw1, Jw2)

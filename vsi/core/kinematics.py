@@ -44,61 +44,73 @@ def locate(Y, s, span_start, h, n_el, n_spans):
 
 
 @jit
-def point_basis(Y, s, span_start, h, n_el, n_spans, qt, qs, ct, cs, vals):
+def point_basis(Y, s, span_start, h, n_el, n_spans, table, vals):
     """Fill ``vals[f, k]`` (shape ``(6, 10)``) with field ``f`` of local DOF ``k`` at ``Y``.
 
-    ``qt, qs`` / ``ct, cs``: quintic / cubic coefficient tables and DOF scalings
-    (:mod:`vsi.fem.shape`). Returns the element index (``-1``: off the guideway, all zero).
+    ``table``: the per-span coefficients of :func:`vsi.fem.shape.contact_table`. Only the
+    blocks a field can have (axial fields on the cubic DOFs 6..9, bending fields on the
+    quintic DOFs 0..5) are written; the others must be zero in ``vals`` from the start.
+    Returns the element index (``-1``: off the guideway, all zero).
     """
-    vals[:, :] = 0.0
     e, xi = locate(Y, s, span_start, h, n_el, n_spans)
     if e < 0:
+        vals[:, :] = 0.0
         return e
-    he = h[s]
-    # h**(scale - d) for scale - d in -2..2 without pow() calls in the loop
-    pw = np.empty(5)
-    pw[2] = 1.0
-    pw[3] = he
-    pw[4] = he * he
-    pw[1] = 1.0 / he
-    pw[0] = pw[1] * pw[1]
-    for d in range(3):
+    x2 = xi * xi
+    x3 = x2 * xi
+    x4 = x3 * xi
+    x5 = x4 * xi
+    for f in range(3):
+        for k in range(6, 10):
+            c = table[s, f, k]
+            vals[f, k] = c[0] + c[1] * xi + c[2] * x2 + c[3] * x3
+    for f in range(3, 6):
         for k in range(6):
-            p = 0.0
-            for m in range(qt.shape[2] - 1, -1, -1):
-                p = p * xi + qt[d, k, m]
-            vals[3 + d, k] = p * pw[int(qs[k]) - d + 2]
-        for k in range(4):
-            p = 0.0
-            for m in range(ct.shape[2] - 1, -1, -1):
-                p = p * xi + ct[d, k, m]
-            vals[d, 6 + k] = p * pw[int(cs[k]) - d + 2]
+            c = table[s, f, k]
+            vals[f, k] = c[0] + c[1] * xi + c[2] * x2 + c[3] * x3 + c[4] * x4 + c[5] * x5
     return e
 
 
 @jit
 def field_values(vals, e, el_dofs, q, out):
     """``out[f] = a_f . q`` for every field (zero off the guideway)."""
-    out[:] = 0.0
     if e < 0:
+        out[:] = 0.0
         return
-    for k in range(10):
+    u0 = u1 = u2 = 0.0
+    for k in range(6, 10):
         i = el_dofs[e, k]
         if i >= 0:
             qi = q[i]
-            for f in range(N_FIELDS):
-                out[f] += vals[f, k] * qi
+            u0 += vals[0, k] * qi
+            u1 += vals[1, k] * qi
+            u2 += vals[2, k] * qi
+    w0 = w1 = w2 = 0.0
+    for k in range(6):
+        i = el_dofs[e, k]
+        if i >= 0:
+            qi = q[i]
+            w0 += vals[3, k] * qi
+            w1 += vals[4, k] * qi
+            w2 += vals[5, k] * qi
+    out[0] = u0
+    out[1] = u1
+    out[2] = u2
+    out[3] = w0
+    out[4] = w1
+    out[5] = w2
 
 
 @jit
-def scatter(vec, vals_row, e, el_dofs, coef):
-    """``vec += coef * a`` for the local row ``vals_row`` of element ``e``."""
+def scatter(vec, vals, f, e, el_dofs, coef):
+    """``vec += coef * a_f`` for field ``f`` of element ``e`` (``vals`` as in point_basis)."""
     if e < 0 or coef == 0.0:
         return
-    for k in range(10):
+    k0, k1 = (6, 10) if f < 3 else (0, 6)
+    for k in range(k0, k1):
         i = el_dofs[e, k]
         if i >= 0:
-            vec[i] += coef * vals_row[k]
+            vec[i] += coef * vals[f, k]
 
 
 @jit
@@ -116,11 +128,11 @@ def contact_jacobian(F, vals, e, el_dofs, alpha, beta, Rbar, so, J1q, J2q):
     J2q[:] = 0.0
     if e < 0:
         return 1.0, 0.0
-    scatter(J1q, vals[0], e, el_dofs, alpha)
-    scatter(J1q, vals[4], e, el_dofs, beta + so * Rbar * F[1])
-    scatter(J1q, vals[1], e, el_dofs, so * Rbar * F[4])
-    scatter(J2q, vals[3], e, el_dofs, 1.0)
-    scatter(J2q, vals[4], e, el_dofs, -so * Rbar * F[4])
+    scatter(J1q, vals, 0, e, el_dofs, alpha)
+    scatter(J1q, vals, 4, e, el_dofs, beta + so * Rbar * F[1])
+    scatter(J1q, vals, 1, e, el_dofs, so * Rbar * F[4])
+    scatter(J2q, vals, 3, e, el_dofs, 1.0)
+    scatter(J2q, vals, 4, e, el_dofs, -so * Rbar * F[4])
     J1Y = 1.0 + alpha * F[1] + beta * F[5] + so * Rbar * (F[2] * F[4] + F[1] * F[5])
     J2Y = F[4] - so * Rbar * F[4] * F[5]
     return J1Y, J2Y
@@ -156,8 +168,8 @@ def discrete_derivative(Y0, Y1, vals0, e0, vals1, e1, el_dofs, F0, F1, Fb0, Fb1,
 @jit
 def _add_half(c1, c2, vals, e, el_dofs, alpha, beta, Rbar, so, A1, B4):
     # half of the q-part of G from one end of the step (G_q is the average of both ends)
-    scatter(c1, vals[0], e, el_dofs, 0.5 * alpha)
-    scatter(c1, vals[4], e, el_dofs, 0.5 * (beta + so * Rbar * A1))
-    scatter(c1, vals[1], e, el_dofs, 0.5 * so * Rbar * B4)
-    scatter(c2, vals[3], e, el_dofs, 0.5)
-    scatter(c2, vals[4], e, el_dofs, -0.5 * so * Rbar * B4)
+    scatter(c1, vals, 0, e, el_dofs, 0.5 * alpha)
+    scatter(c1, vals, 4, e, el_dofs, 0.5 * (beta + so * Rbar * A1))
+    scatter(c1, vals, 1, e, el_dofs, 0.5 * so * Rbar * B4)
+    scatter(c2, vals, 3, e, el_dofs, 0.5)
+    scatter(c2, vals, 4, e, el_dofs, -0.5 * so * Rbar * B4)

@@ -81,7 +81,7 @@ def inverse_columns(LA, lo, hi, Dg, nD, Dg_old, nD_old, reuse, W_old, Wt, WDD, u
 
 @jit
 def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
-                span_start, h, n_el, n_spans, qt, qs, ct, cs, e_lo, n_loc, el_loc, nD,
+                span_start, h, n_el, n_spans, table, e_lo, n_loc, el_loc, nD,
                 qD, vqD, dfD, WDD, wmax, M, Iy, TR, Rbar, F1, F2, alpha, beta, so, tol,
                 max_it, q_scale, Y_scale, vals1, F1f, Fb0, Fb1, p, c1, c2, gam, gl, U1, U2,
                 J1q, J2q, fY, eY, Z1, Z2, wf, rp, q1D, qbD):
@@ -115,7 +115,7 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
     it = 0
     while True:
         Y1 = Y + dY
-        e1 = point_basis(Y1, s, span_start, h, n_el, n_spans, qt, qs, ct, cs, vals1)
+        e1 = point_basis(Y1, s, span_start, h, n_el, n_spans, table, vals1)
         e1l = e1 - e_lo
         if e1 < 0 or e1l < 0 or e1l >= n_loc:
             return False, it, -1, dY, lam1, lam2, G1Y, G2Y
@@ -152,17 +152,17 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
                 fY[a] = k * (c1[a] * J1Y + c2[a] * J2Y)
                 eY[a] = k * (G1Y * J1q[a] + G2Y * J2q[a])
             # the multipliers act through shape functions that move with Y1 (geometric terms)
-            scatter(fY, vals1[1], e1l, el_loc, 0.5 * lam1 * alpha)
-            scatter(fY, vals1[5], e1l, el_loc, 0.5 * lam1 * beta)
-            scatter(fY, vals1[4], e1l, el_loc, 0.5 * lam2)
+            scatter(fY, vals1, 1, e1l, el_loc, 0.5 * lam1 * alpha)
+            scatter(fY, vals1, 5, e1l, el_loc, 0.5 * lam1 * beta)
+            scatter(fY, vals1, 4, e1l, el_loc, 0.5 * lam2)
             if abs(dY) >= dY_small:
                 w = 0.5 / dY
-                scatter(eY, vals1[0], e1l, el_loc, w * lam1 * alpha)
-                scatter(eY, vals0[0], e0l, el_loc, -w * lam1 * alpha)
-                scatter(eY, vals1[4], e1l, el_loc, w * lam1 * beta)
-                scatter(eY, vals0[4], e0l, el_loc, -w * lam1 * beta)
-                scatter(eY, vals1[3], e1l, el_loc, w * lam2)
-                scatter(eY, vals0[3], e0l, el_loc, -w * lam2)
+                scatter(eY, vals1, 0, e1l, el_loc, w * lam1 * alpha)
+                scatter(eY, vals0, 0, e0l, el_loc, -w * lam1 * alpha)
+                scatter(eY, vals1, 4, e1l, el_loc, w * lam1 * beta)
+                scatter(eY, vals0, 4, e0l, el_loc, -w * lam1 * beta)
+                scatter(eY, vals1, 3, e1l, el_loc, w * lam2)
+                scatter(eY, vals0, 3, e0l, el_loc, -w * lam2)
             aY = kI + k * (G1Y * J1Y + G2Y * J2Y)
             # reduced Jacobian [[aY, eY^T], [W fY, I + W k (c1 J1q^T + c2 J2q^T)]]:
             # a rank-two update of the identity (Woodbury) with a border for dY (Schur)

@@ -1,0 +1,131 @@
+"""The history columns and the summary of a run, from the arrays of the time loop.
+
+Everything here is NumPy on the kernel's history array (one row per step); the pandas
+``DataFrame`` of :attr:`vsi.SimulationResult.history` is built from these columns only when
+it is first used, because for a short run building it costs as much as the run.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .core import integrator as core
+
+
+def node_values(mid: np.ndarray) -> np.ndarray:
+    """Node values of midpoint quantities: the mean of the two steps around each node.
+
+    ``mid[r]`` belongs to the step ending at row ``r`` (NaN after an impact or at the start).
+    """
+    nxt = np.append(mid[1:], np.nan)
+    both = np.vstack([mid, nxt])
+    count = np.isfinite(both).sum(axis=0)
+    total = np.nansum(both, axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(count > 0, total / np.maximum(count, 1), np.nan)
+
+
+def acceleration(t: np.ndarray, v_mid: np.ndarray) -> np.ndarray:
+    """``Yddot`` at the nodes from the midpoint velocities ``dY/dt`` of the steps around them."""
+    dt = np.diff(t, prepend=np.nan)
+    t_mid = t - 0.5 * dt
+    a = np.full_like(t, np.nan)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        a[:-1] = (v_mid[1:] - v_mid[:-1]) / (t_mid[1:] - t_mid[:-1])
+    return a
+
+
+def history_columns(h: np.ndarray, E0: float) -> dict[str, np.ndarray]:
+    """The history's columns (name -> array, in order) from the kernel's rows ``h``.
+
+    ``E0`` is the vehicle's entry kinetic energy. ``energy_residual`` is the ledger's
+    imbalance relative to the energy scale: the larger of ``E0`` and the largest magnitude of
+    the work done by the applied forces and by the drive.
+    """
+    c = core
+    kin_v, kin_b, strain = h[:, c.H_KV], h[:, c.H_KB], h[:, c.H_UB]
+    balance = (kin_v + kin_b + strain - h[:, c.H_WEXT] + h[:, c.H_JUMP] - h[:, c.H_WDRV]
+               - h[:, c.H_WIMP] + h[:, c.H_DISS] + h[:, c.H_IMPACT] - E0)
+    scale = max(E0, _nan_reduce(np.max, np.abs(h[:, c.H_WEXT])),
+                _nan_reduce(np.max, np.abs(h[:, c.H_WDRV])), 1e-300)
+    return {
+        "t": h[:, c.H_T], "Y": h[:, c.H_Y], "Ydot": h[:, c.H_YDOT],
+        "Yddot": acceleration(h[:, c.H_T], h[:, c.H_VMID]),
+        "span": h[:, c.H_SPAN].astype(np.int64),
+        "u2_contact": h[:, c.H_U2C], "u1_contact": h[:, c.H_U1C],
+        "contact_force_x": node_values(h[:, c.H_FC1]),
+        "contact_force_y": node_values(h[:, c.H_FC2]),
+        "midspan_u2": h[:, c.H_MID], "y1": h[:, c.H_Y1], "y2": h[:, c.H_Y2],
+        "kinetic_vehicle": kin_v, "kinetic_structure": kin_b, "strain_energy": strain,
+        "energy_structure": kin_b + strain, "work_external": h[:, c.H_WEXT],
+        "drive_force": node_values(h[:, c.H_P]), "drive_work": h[:, c.H_WDRV],
+        "drive_impulse_work": h[:, c.H_WIMP], "dissipated_energy": h[:, c.H_DISS],
+        "impact_energy_loss": h[:, c.H_IMPACT], "jump_work": h[:, c.H_JUMP],
+        "energy_residual": balance / scale, "numerical_dissipation": h[:, c.H_NUMDISS],
+        "constraint_drift": h[:, c.H_DRIFT],
+        "newton_iterations": h[:, c.H_ITER].astype(np.int64),
+    }
+
+
+def run_summary(status, info, col, span_speed, vehicle, v0, static_max, f1, guideway, dt,
+                n_el) -> dict:
+    """The summary dict of a run (keys and units in ``vsi.UNITS``)."""
+    c = core
+    exited = status == "exited"
+    n_on = len(col["t"]) - 1 if exited else len(col["t"])  # an exit's last row is departed
+    exit_speed = float(info[c.I_EXIT_SPEED]) if exited else math.nan
+    e_struct = float(info[c.I_E_STRUCT]) if exited else math.nan
+    ke0 = vehicle.entry_kinetic_energy(v0)
+    max_defl = -float(info[c.I_MIN_U2])
+    ratio = col["contact_force_y"] / vehicle.force_y if vehicle.force_y != 0.0 else None
+    ratio_ok = ratio is not None and bool(np.isfinite(ratio).any())
+    speed_on = col["Ydot"][:n_on]
+    scale = _energy_scale(col, ke0)
+    return {
+        "status": status,
+        "entry_speed": v0,
+        "exit_speed": exit_speed,
+        "velocity_ratio_exit": exit_speed / v0,
+        "velocity_drop_pct": 100.0 * (1.0 - exit_speed / v0),
+        "min_speed": _nan_reduce(np.nanmin, speed_on),
+        "max_speed": _nan_reduce(np.nanmax, speed_on),
+        "traverse_time": float(info[c.I_T]) if exited else math.nan,
+        "span_exit_speeds": [float(x) for x in span_speed],
+        "energy_to_structure": e_struct,
+        "entry_kinetic_energy": ke0,
+        "energy_fraction": e_struct / ke0 if ke0 > 0 else math.nan,
+        "impact_energy_loss": float(col["impact_energy_loss"][-1]),
+        "jump_work": float(col["jump_work"][-1]),
+        "drive_work": float(col["drive_work"][-1]),
+        "drive_impulse_work": float(col["drive_impulse_work"][-1]),
+        "dissipated_energy": float(col["dissipated_energy"][-1]),
+        "energy_residual": _nan_reduce(np.nanmax, np.abs(col["energy_residual"])),
+        "energy_scale": scale,
+        "constraint_drift": _nan_reduce(np.nanmax, col["constraint_drift"]),
+        "numerical_dissipation": float(col["numerical_dissipation"][-1]),
+        "max_deflection": max_defl,
+        "static_max_deflection": static_max,
+        "daf": max_defl / static_max if static_max > 0 else math.nan,
+        "f1_hz": f1,
+        "speed_parameter": v0 / (2.0 * f1 * guideway.spans[0]),
+        "max_contact_force_ratio": float(np.nanmax(ratio)) if ratio_ok else math.nan,
+        "min_contact_force_ratio": float(np.nanmin(ratio)) if ratio_ok else math.nan,
+        "contact_lost": bool(info[c.I_LOST] > 0.5),
+        "contact_lost_at": float(info[c.I_LOST_AT]) if info[c.I_LOST] > 0.5 else None,
+        "n_steps": int((col["newton_iterations"] > 0).sum()),
+        "dt": dt,
+        "elements_per_span": n_el,
+    }
+
+
+def _energy_scale(col, ke0: float) -> float:
+    return max(ke0, _nan_reduce(np.nanmax, np.abs(col["work_external"])),
+               _nan_reduce(np.nanmax, np.abs(col["drive_work"])), 1e-300)
+
+
+def _nan_reduce(fn, x: np.ndarray) -> float:
+    # pandas' skip-NaN reductions: NaN only where every value is NaN
+    finite = ~np.isnan(x)
+    return float(fn(x[finite])) if finite.any() else math.nan
