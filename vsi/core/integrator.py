@@ -289,7 +289,9 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
         steps += 1
         for f in range(6):
             F0[f] = F1f[f]
-        vals0[:, :] = vals1
+        for f in range(6):
+            for k in range(10):
+                vals0[f, k] = vals1[f, k]
         e0 = e1
         band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
         # the midpoint rule leaves the node velocities off the velocity constraint by an
@@ -322,13 +324,13 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
         hist, nrow = _push(hist, nrow)
         _record(hist, nrow - 1, t, Y, vY, s, F0, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
                 KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1, y2, drift)
-        row = hist[nrow - 1]
-        row[H_FC1] = -lam1
-        row[H_FC2] = fc2
-        row[H_VMID] = v_mid
-        row[H_P] = P if prescribed else np.nan
-        row[H_ITER] = it
-        row[H_NUMDISS] = Numdiss
+        r = nrow - 1
+        hist[r, H_FC1] = -lam1
+        hist[r, H_FC2] = fc2
+        hist[r, H_VMID] = v_mid
+        hist[r, H_P] = P if prescribed else np.nan
+        hist[r, H_ITER] = it
+        hist[r, H_NUMDISS] = Numdiss
         el_lo, el_hi = _block_elements(span_dofs, s, n, n_el, el_dofs.shape[0])
         min_u2 = min(min_u2, _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, F0[3], s,
                                              el_lo, el_hi))
@@ -439,39 +441,38 @@ def _push(hist, nrow):
 def _record(hist, r, t, Y, vY, s, F, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2, KB, UB, KBF,
             UBF, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, drift):
     """Write the node values of one history row."""
-    row = hist[r]
-    row[H_T] = t
-    row[H_Y] = Y
-    row[H_YDOT] = vY
-    row[H_SPAN] = s + 1
-    row[H_U1C] = F[0]
-    row[H_U2C] = F[3]
+    hist[r, H_T] = t
+    hist[r, H_Y] = Y
+    hist[r, H_YDOT] = vY
+    hist[r, H_SPAN] = s + 1
+    hist[r, H_U1C] = F[0]
+    hist[r, H_U2C] = F[3]
     mid = 0.0
     for k in range(6):
         i = el_dofs[e_mid, k]
         if i >= 0:
             mid += H_mid[k] * q[i]
-    row[H_MID] = mid
-    row[H_KV] = 0.5 * (M * (vy1 * vy1 + vy2 * vy2) + Iy * vY * vY)
-    row[H_KB] = KB + KBF
-    row[H_UB] = UB + UBF
-    row[H_KBF] = KBF
-    row[H_UBF] = UBF
-    row[H_WEXT] = Wext
-    row[H_WDRV] = Wdrv
-    row[H_WIMP] = Wimp
-    row[H_DISS] = Diss
-    row[H_IMPACT] = Impact
-    row[H_JUMP] = Wjump
-    row[H_FC1] = np.nan
-    row[H_FC2] = np.nan
-    row[H_VMID] = np.nan
-    row[H_P] = np.nan
-    row[H_ITER] = 0
-    row[H_Y1] = y1
-    row[H_Y2] = y2
-    row[H_DRIFT] = drift
-    row[H_NUMDISS] = 0.0
+    hist[r, H_MID] = mid
+    hist[r, H_KV] = 0.5 * (M * (vy1 * vy1 + vy2 * vy2) + Iy * vY * vY)
+    hist[r, H_KB] = KB + KBF
+    hist[r, H_UB] = UB + UBF
+    hist[r, H_KBF] = KBF
+    hist[r, H_UBF] = UBF
+    hist[r, H_WEXT] = Wext
+    hist[r, H_WDRV] = Wdrv
+    hist[r, H_WIMP] = Wimp
+    hist[r, H_DISS] = Diss
+    hist[r, H_IMPACT] = Impact
+    hist[r, H_JUMP] = Wjump
+    hist[r, H_FC1] = np.nan
+    hist[r, H_FC2] = np.nan
+    hist[r, H_VMID] = np.nan
+    hist[r, H_P] = np.nan
+    hist[r, H_ITER] = 0
+    hist[r, H_Y1] = y1
+    hist[r, H_Y2] = y2
+    hist[r, H_DRIFT] = drift
+    hist[r, H_NUMDISS] = 0.0
 
 
 @jit

@@ -124,8 +124,9 @@ def contact_position(F, alpha, beta, Rbar, so):
 @jit
 def contact_jacobian(F, vals, e, el_dofs, alpha, beta, Rbar, so, J1q, J2q):
     """Exact Jacobian at one state: returns ``(dphi1/dY, dphi2/dY)``, fills ``dphi_i/dq``."""
-    J1q[:] = 0.0
-    J2q[:] = 0.0
+    for i in range(J1q.shape[0]):
+        J1q[i] = 0.0
+        J2q[i] = 0.0
     if e < 0:
         return 1.0, 0.0
     scatter(J1q, vals, 0, e, el_dofs, alpha)
@@ -158,8 +159,9 @@ def discrete_derivative(Y0, Y1, vals0, e0, vals1, e1, el_dofs, F0, F1, Fb0, Fb1,
     B4 = 0.5 * (F0[4] + F1[4])  # u2_S averaged over the step
     G1Y = 1.0 + alpha * s0 + beta * s4 + so * Rbar * (A1 * s4 + B4 * s1)
     G2Y = s3 - so * Rbar * B4 * s4
-    c1[:] = 0.0
-    c2[:] = 0.0
+    for i in range(c1.shape[0]):
+        c1[i] = 0.0
+        c2[i] = 0.0
     _add_half(c1, c2, vals0, e0, el_dofs, alpha, beta, Rbar, so, A1, B4)
     _add_half(c1, c2, vals1, e1, el_dofs, alpha, beta, Rbar, so, A1, B4)
     return G1Y, G2Y
