@@ -28,19 +28,27 @@ def band_matvec(band, x, out, lo, hi):
 
 @jit
 def band_pair_matvec(A, B, x, y, Ax, By, lo, hi):
-    """``Ax = A x`` and ``By = B y`` in one sweep over two bands of the same shape."""
+    """``Ax = A x`` and ``By = B y`` in one sweep over two bands of the same shape; returns
+    ``(x . Ax, y . By)`` (twice the kinetic and strain energy when ``A, B = M, K``).
+
+    The lower and upper triangles go in separate loops, each free of loop-carried
+    dependencies, so that they vectorise."""
     p1 = A.shape[0]
     for i in range(lo, hi):
         Ax[i] = A[0, i] * x[i]
         By[i] = B[0, i] * y[i]
     for d in range(1, p1):
         for j in range(lo, hi - d):
-            a = A[d, j]
-            b = B[d, j]
-            Ax[j + d] += a * x[j]
-            Ax[j] += a * x[j + d]
-            By[j + d] += b * y[j]
-            By[j] += b * y[j + d]
+            Ax[j] += A[d, j] * x[j + d]
+            By[j] += B[d, j] * y[j + d]
+        for j in range(lo, hi - d):
+            Ax[j + d] += A[d, j] * x[j]
+            By[j + d] += B[d, j] * y[j]
+    ex = ey = 0.0
+    for i in range(lo, hi):
+        ex += x[i] * Ax[i]
+        ey += y[i] * By[i]
+    return ex, ey
 
 
 @jit
@@ -84,17 +92,20 @@ def band_cholesky(band, L, lo, hi):
 @jit
 def band_solve(L, b, x, lo, hi):
     """Solve ``L L^T x = b`` on the block with the factor of :func:`band_cholesky`; ``x``
-    may alias ``b``."""
+    may alias ``b``. The forward sweep is column-oriented (each solved entry updates the
+    ``p`` below it), which shortens the chain of dependent operations."""
     p = L.shape[0] - 1
     for i in range(lo, hi):
-        s = b[i]
-        for k in range(max(lo, i - p), i):
-            s -= L[i - k, k] * x[k]
-        x[i] = s * L[0, i]
+        x[i] = b[i]
+    for j in range(lo, hi):
+        xj = x[j] * L[0, j]
+        x[j] = xj
+        for d in range(1, min(p, hi - 1 - j) + 1):
+            x[j + d] -= L[d, j] * xj
     for i in range(hi - 1, lo - 1, -1):
         s = x[i]
-        for k in range(i + 1, min(hi, i + p + 1)):
-            s -= L[k - i, i] * x[k]
+        for d in range(1, min(p, hi - 1 - i) + 1):
+            s -= L[d, i] * x[i + d]
         x[i] = s * L[0, i]
 
 

@@ -37,8 +37,9 @@ import numpy as np
 
 from ._jit import jit
 from .banded import band_cholesky, band_pair_matvec, band_quadratic, band_solve
-from .kinematics import contact_jacobian, contact_position, field_values, point_basis
-from .step import inverse_columns, neighbourhood, newton_step, project_velocities
+from .kinematics import combine, contact_position, fields, jacobian, point_basis
+from .step import (N_WORK, W_DFD, W_GL, W_J1, W_J2, W_QD, W_VQD, inverse_columns,
+                   neighbourhood, newton_step, project_velocities)
 
 # status codes (mapped to names and messages in vsi.result)
 RUNNING, EXITED, STALLED, DIVERGED, TIME_LIMIT, CONTACT_LOST = 0, 1, 2, 3, 4, 5
@@ -96,15 +97,12 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
     Y, vY, t = 0.0, v0, 0.0
     s = 0
     lo, hi = span_dofs[0, 0], span_dofs[0, 1]
-    vals0 = np.zeros((6, 10))
-    vals1 = np.zeros((6, 10))
-    F0 = np.zeros(6)
-    F1f = np.zeros(6)
-    Fb0 = np.zeros(6)
-    Fb1 = np.zeros(6)
-    e0 = point_basis(Y, s, span_start, h, n_el, n_spans, table, vals0)
-    field_values(vals0, e0, el_dofs, q, F0)
-    g1, g2 = contact_position(F0, alpha, beta, Rbar, so)
+    q2 = q.reshape((1, n))  # the same memory, as the row a kinematics routine reads
+    V = np.zeros((2, 6, 10))  # shape functions at the start / end of the step
+    Fs = np.zeros((4, 6))  # fields at the start / end of the step, at q_bar (kinematics)
+    e0 = point_basis(Y, s, span_start, h, n_el, n_spans, table, V, 0)
+    fields(V, 0, e0, el_dofs, q2, 0, Fs, 0)
+    g1, g2 = contact_position(Fs, 0, alpha, beta, Rbar, so)
     y1, y2 = Y + g1, Rbar + g2
     vy1, vy2 = v0, 0.0  # the beam is at rest: ydot = (Ydot, 0)
     Wext = Wdrv = Wimp = Diss = Impact = Wjump = Numdiss = Wnum = 0.0
@@ -116,8 +114,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
     dfree = np.zeros(n)
     dq = np.zeros(n)
     unit = np.zeros(n)
-    Jw1 = np.zeros(n)
-    Jw2 = np.zeros(n)
+    Jw = np.zeros((2, n))
     rq = np.zeros(n)
     U1 = np.zeros(n)
     U2 = np.zeros(n)
@@ -141,31 +138,12 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
     Wt = np.zeros((maxD, n))
     W_old = np.zeros((maxD, n))
     WDD = np.zeros((maxD, maxD))
-    nD, nD_old, D_lo, D_n, W_ok, wmax = 0, 0, -1, 0, False, 0.0
-    qD = np.zeros(maxD)
-    vqD = np.zeros(maxD)
-    dfD = np.zeros(maxD)
-    p = np.zeros(maxD)
-    c1 = np.zeros(maxD)
-    c2 = np.zeros(maxD)
-    gam = np.zeros(maxD)
-    gl = np.zeros(maxD)
-    U1l = np.zeros(maxD)
-    U2l = np.zeros(maxD)
-    J1q = np.zeros(maxD)
-    J2q = np.zeros(maxD)
-    fY = np.zeros(maxD)
-    eY = np.zeros(maxD)
-    Z1 = np.zeros(maxD)
-    Z2 = np.zeros(maxD)
-    wf = np.zeros(maxD)
-    rp = np.zeros(maxD)
-    q1D = np.zeros(maxD)
-    qbD = np.zeros(maxD)
+    nD, nD_old, D_lo, D_n, W_ok = 0, 0, -1, 0, False
+    wk = np.zeros((N_WORK, maxD))  # vectors on D (rows W_* of vsi.core.step)
 
     nrow = 0
     hist, nrow = _push(hist, nrow)
-    _record(hist, nrow - 1, t, Y, vY, s, F0, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
+    _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
             KB, UB, KBF, UBF, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, 0.0)
     min_u2 = 0.0
     status = RUNNING
@@ -215,20 +193,18 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
                 Wt, W_old = W_old, Wt
                 nD_old = nD
                 nD = neighbourhood(e0, n_loc, el_dofs, Dg, el_loc)
-                wmax = inverse_columns(LA, lo, hi, Dg, nD, Dg_old, nD_old, W_ok, W_old, Wt,
-                                       WDD, unit)
+                inverse_columns(LA, lo, hi, Dg, nD, Dg_old, nD_old, W_ok, W_old, Wt, WDD,
+                                unit)
                 D_lo, D_n, W_ok = e0, n_loc, True
             for a in range(nD):
                 i = Dg[a]
-                qD[a] = q[i]
-                vqD[a] = vq[i]
-                dfD[a] = dfree[i]
+                wk[W_QD, a] = q[i]
+                wk[W_VQD, a] = vq[i]
+                wk[W_DFD, a] = dfree[i]
             conv, it, e1, dY, lam1, lam2, G1Y, G2Y = newton_step(
-                dt, Y, vY, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
-                span_start, h, n_el, n_spans, table, D_lo, D_n, el_loc, nD,
-                qD, vqD, dfD, WDD, wmax, M, Iy, TR, Rbar, F1, F2, alpha, beta, so, tol,
-                max_it, q_scale, Y_scale, vals1, F1f, Fb0, Fb1, p, c1, c2, gam, gl, U1l,
-                U2l, J1q, J2q, fY, eY, Z1, Z2, wf, rp, q1D, qbD)
+                dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, h, n_el,
+                n_spans, table, V, Fs, D_lo, D_n, el_loc, nD, wk, WDD, M, Iy, TR, Rbar, F1,
+                F2, alpha, beta, so, tol, max_it, q_scale, Y_scale)
             if not conv:
                 if halvings >= 6:
                     break
@@ -262,12 +238,12 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
         for i in range(lo, hi):
             dq[i] = dfree[i]
         for a in range(nD):
-            ga = gl[a]
+            ga = wk[W_GL, a]
             if ga != 0.0:
                 for i in range(lo, hi):
                     dq[i] -= ga * Wt[a, i]
         Y1 = Y + dY
-        g1, g2 = contact_position(F1f, alpha, beta, Rbar, so)
+        g1, g2 = contact_position(Fs, 1, alpha, beta, Rbar, so)
         y1n, y2n = Y1 + g1, Rbar + g2
         vy1 = 2.0 * (y1n - y1) / dt - vy1
         vy2 = 2.0 * (y2n - y2) / dt - vy2
@@ -288,41 +264,44 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
         Y, vY, t = Y1, vY_new, t + dt
         steps += 1
         for f in range(6):
-            F0[f] = F1f[f]
+            Fs[0, f] = Fs[1, f]
         for f in range(6):
             for k in range(10):
-                vals0[f, k] = vals1[f, k]
+                V[0, f, k] = V[1, f, k]
         e0 = e1
-        band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
+        kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
         # the midpoint rule leaves the node velocities off the velocity constraint by an
         # alternating O(dt^2) error (the state stays second-order accurate and the energy
         # exact); it is measured here and removed only where the kinematics change
-        J1Y, J2Y = contact_jacobian(F0, vals0, e0 - D_lo, el_loc, alpha, beta, Rbar, so,
-                                    J1q, J2q)
+        J1Y, J2Y, j0, j1, j4, i3, i4 = jacobian(Fs, 0, alpha, beta, Rbar, so)
+        for a in range(nD):
+            wk[W_J1, a] = 0.0
+            wk[W_J2, a] = 0.0
+        combine(wk, W_J1, V, 0, e0 - D_lo, el_loc, j0, j1, j4, i3, i4)
         r1 = vy1 - J1Y * vY
         r2 = vy2 - J2Y * vY
         for a in range(nD):
-            r1 -= J1q[a] * vq[Dg[a]]
-            r2 -= J2q[a] * vq[Dg[a]]
+            r1 -= wk[W_J1, a] * vq[Dg[a]]
+            r2 -= wk[W_J2, a] * vq[Dg[a]]
         drift = max(abs(r1), abs(r2))
         if landing:
             # at a span end, first make the velocities consistent with the kinematics they
             # leave; this O(dt^2) correction is numerical, not booked: energy_residual shows it
-            _to_block(J1q, J2q, Dg, nD, Jw1, Jw2, lo, hi)
+            _to_block(wk, Dg, nD, Jw, lo, hi)
             vY, vy1, vy2, loss, drive = project_velocities(
-                vY, vq, vy1, vy2, J1Y, J2Y, Jw1, Jw2, prescribed, v0, M, Iy, M_band, LM, lo,
+                vY, vq, vy1, vy2, J1Y, J2Y, Jw[0], Jw[1], prescribed, v0, M, Iy, M_band, LM, lo,
                 hi, rq, U1, U2, fYw, Z1w, Z2w, wfw, zw, dvw)
             Numdiss += loss
             Wnum += drive
-            band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
-        KB, UB = _energies(vq, Mv, q, Kq, lo, hi)
+            kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
+        KB, UB = 0.5 * kb2, 0.5 * ub2
 
         fc2 = -lam2
         if F2 != 0.0 and is_wheel and fc2 / F2 < 0.0 and not lost:
             lost = True
             lost_at = Y - 0.5 * dY
         hist, nrow = _push(hist, nrow)
-        _record(hist, nrow - 1, t, Y, vY, s, F0, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
+        _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
                 KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1, y2, drift)
         r = nrow - 1
         hist[r, H_FC1] = -lam1
@@ -332,7 +311,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
         hist[r, H_ITER] = it
         hist[r, H_NUMDISS] = Numdiss
         el_lo, el_hi = _block_elements(span_dofs, s, n, n_el, el_dofs.shape[0])
-        min_u2 = min(min_u2, _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, F0[3], s,
+        min_u2 = min(min_u2, _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, Fs[0, 3], s,
                                              el_lo, el_hi))
         if not (np.isfinite(Y) and np.isfinite(vY) and np.isfinite(KB + UB)):
             status = DIVERGED
@@ -355,29 +334,30 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
                 UBF += UB
                 lo, hi = span_dofs[s_new, 0], span_dofs[s_new, 1]
                 band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
-            e0 = point_basis(Y, s_new, span_start, h, n_el, n_spans, table, vals0)
-            field_values(vals0, e0, el_dofs, q, F0)
-            J1Y, J2Y = contact_jacobian(F0, vals0, e0, el_dofs, alpha, beta, Rbar, so,
-                                        Jw1, Jw2)
+            e0 = point_basis(Y, s_new, span_start, h, n_el, n_spans, table, V, 0)
+            fields(V, 0, e0, el_dofs, q2, 0, Fs, 0)
+            J1Y, J2Y, j0, j1, j4, i3, i4 = jacobian(Fs, 0, alpha, beta, Rbar, so)
+            Jw[:, lo:hi] = 0.0
+            combine(Jw, 0, V, 0, e0, el_dofs, j0, j1, j4, i3, i4)
             vY, vy1, vy2, carnot, drive = project_velocities(
-                vY, vq, vy1, vy2, J1Y, J2Y, Jw1, Jw2, prescribed, v0, M, Iy, M_band, LM, lo,
+                vY, vq, vy1, vy2, J1Y, J2Y, Jw[0], Jw[1], prescribed, v0, M, Iy, M_band, LM, lo,
                 hi, rq, U1, U2, fYw, Z1w, Z2w, wfw, zw, dvw)
             Wimp += drive
             Impact += carnot
             span_impact[s] = carnot
-            g1, g2 = contact_position(F0, alpha, beta, Rbar, so)
+            g1, g2 = contact_position(Fs, 0, alpha, beta, Rbar, so)
             y1n, y2n = Y + g1, Rbar + g2
             jump = F1 * (y1n - y1) + F2 * (y2n - y2)
             Wjump += jump
             Wext += jump
             y1, y2 = y1n, y2n
-            band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
-            KB, UB = _energies(vq, Mv, q, Kq, lo, hi)
+            kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
+            KB, UB = 0.5 * kb2, 0.5 * ub2
             e_struct = KB + UB + KBF + UBF
             span_energy[s] = e_struct
             s = s_new
             hist, nrow = _push(hist, nrow)
-            _record(hist, nrow - 1, t, Y, vY, s, F0, q, el_dofs, e_mid, H_mid, M, Iy, vy1,
+            _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1,
                     vy2, KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1,
                     y2, 0.0)
             hist[nrow - 1, H_NUMDISS] = Numdiss
@@ -400,23 +380,12 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
 
 
 @jit
-def _energies(vq, Mv, q, Kq, lo, hi):
-    # kinetic and strain energy of the block from the products already formed
-    kb = ub = 0.0
-    for i in range(lo, hi):
-        kb += vq[i] * Mv[i]
-        ub += q[i] * Kq[i]
-    return 0.5 * kb, 0.5 * ub
-
-
-@jit
-def _to_block(J1q, J2q, Dg, nD, Jw1, Jw2, lo, hi):
+def _to_block(wk, Dg, nD, Jw, lo, hi):
     # a row vector on the neighbourhood D as a vector on the block [lo, hi)
-    Jw1[lo:hi] = 0.0
-    Jw2[lo:hi] = 0.0
+    Jw[:, lo:hi] = 0.0
     for a in range(nD):
-        Jw1[Dg[a]] = J1q[a]
-        Jw2[Dg[a]] = J2q[a]
+        Jw[0, Dg[a]] = wk[W_J1, a]
+        Jw[1, Dg[a]] = wk[W_J2, a]
 
 
 @jit
@@ -438,15 +407,15 @@ def _push(hist, nrow):
 
 
 @jit
-def _record(hist, r, t, Y, vY, s, F, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2, KB, UB, KBF,
+def _record(hist, r, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2, KB, UB, KBF,
             UBF, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, drift):
     """Write the node values of one history row."""
     hist[r, H_T] = t
     hist[r, H_Y] = Y
     hist[r, H_YDOT] = vY
     hist[r, H_SPAN] = s + 1
-    hist[r, H_U1C] = F[0]
-    hist[r, H_U2C] = F[3]
+    hist[r, H_U1C] = Fs[0, 0]
+    hist[r, H_U2C] = Fs[0, 3]
     mid = 0.0
     for k in range(6):
         i = el_dofs[e_mid, k]

@@ -11,21 +11,19 @@ second-order option (formulation note, Sec. 1). Besides the exact Jacobian, this
 a *discrete derivative* ``G`` between two states with ``G (x1 - x0) = phi(x1) - phi(x0)``
 exactly (a secant in ``Y``, midpoint averages in ``q``, the product rule
 ``d(AB) = A_bar dB + B_bar dA``), which makes the time integrator conserve energy exactly.
+
+Layout, chosen for the time step's inner loop (every array handed to a jitted function
+costs two atomic reference-count updates, so the hot path passes few of them): the shape
+function values of the two ends of a step live in one array ``V[iv, f, k]`` (``iv`` 0: start,
+1: end; local DOF ``k``: six quintic, then four cubic), field values in rows of ``Fs[j, f]``,
+and vectors in rows of 2-D arrays. The Jacobian and the discrete derivative are returned as
+scalar coefficients of the field rows, ``J1q = sum_f cJ1[f] a_f``, which :func:`combine` turns
+into vectors.
 """
 
 import numpy as np
 
 from ._jit import jit
-
-N_FIELDS = 6
-
-
-@jit
-def _secant(Fb0, Fb1, f, df, dY, secant):
-    # secant of field f over the step, or the midpoint value of its S-derivative df
-    if secant:
-        return (Fb1[f] - Fb0[f]) / dY
-    return 0.5 * (Fb0[df] + Fb1[df])
 
 
 @jit
@@ -44,17 +42,19 @@ def locate(Y, s, span_start, h, n_el, n_spans):
 
 
 @jit
-def point_basis(Y, s, span_start, h, n_el, n_spans, table, vals):
-    """Fill ``vals[f, k]`` (shape ``(6, 10)``) with field ``f`` of local DOF ``k`` at ``Y``.
+def point_basis(Y, s, span_start, h, n_el, n_spans, table, V, iv):
+    """Fill ``V[iv, f, k]`` with field ``f`` of local DOF ``k`` at ``Y``.
 
     ``table``: the per-span coefficients of :func:`vsi.fem.shape.contact_table`. Only the
     blocks a field can have (axial fields on the cubic DOFs 6..9, bending fields on the
-    quintic DOFs 0..5) are written; the others must be zero in ``vals`` from the start.
+    quintic DOFs 0..5) are written; the others must be zero in ``V`` from the start.
     Returns the element index (``-1``: off the guideway, all zero).
     """
     e, xi = locate(Y, s, span_start, h, n_el, n_spans)
     if e < 0:
-        vals[:, :] = 0.0
+        for f in range(6):
+            for k in range(10):
+                V[iv, f, k] = 0.0
         return e
     x2 = xi * xi
     x3 = x2 * xi
@@ -62,116 +62,103 @@ def point_basis(Y, s, span_start, h, n_el, n_spans, table, vals):
     x5 = x4 * xi
     for f in range(3):
         for k in range(6, 10):
-            c = table[s, f, k]
-            vals[f, k] = c[0] + c[1] * xi + c[2] * x2 + c[3] * x3
+            V[iv, f, k] = (table[s, f, k, 0] + table[s, f, k, 1] * xi
+                           + table[s, f, k, 2] * x2 + table[s, f, k, 3] * x3)
     for f in range(3, 6):
         for k in range(6):
-            c = table[s, f, k]
-            vals[f, k] = c[0] + c[1] * xi + c[2] * x2 + c[3] * x3 + c[4] * x4 + c[5] * x5
+            V[iv, f, k] = (table[s, f, k, 0] + table[s, f, k, 1] * xi
+                           + table[s, f, k, 2] * x2 + table[s, f, k, 3] * x3
+                           + table[s, f, k, 4] * x4 + table[s, f, k, 5] * x5)
     return e
 
 
 @jit
-def field_values(vals, e, el_dofs, q, out):
-    """``out[f] = a_f . q`` for every field (zero off the guideway)."""
+def fields(V, iv, e, dofs, X, r, Fs, jf):
+    """``Fs[jf, f] = a_f . X[r]``: the fields at the point of ``V[iv]`` on element ``e``
+    (``dofs[e, k]``: index into ``X[r]`` of local DOF ``k``, ``-1`` where fixed)."""
+    u0 = u1 = u2 = w0 = w1 = w2 = 0.0
+    if e >= 0:
+        for k in range(6, 10):
+            i = dofs[e, k]
+            if i >= 0:
+                x = X[r, i]
+                u0 += V[iv, 0, k] * x
+                u1 += V[iv, 1, k] * x
+                u2 += V[iv, 2, k] * x
+        for k in range(6):
+            i = dofs[e, k]
+            if i >= 0:
+                x = X[r, i]
+                w0 += V[iv, 3, k] * x
+                w1 += V[iv, 4, k] * x
+                w2 += V[iv, 5, k] * x
+    Fs[jf, 0] = u0
+    Fs[jf, 1] = u1
+    Fs[jf, 2] = u2
+    Fs[jf, 3] = w0
+    Fs[jf, 4] = w1
+    Fs[jf, 5] = w2
+
+
+@jit
+def combine(out, ro, V, iv, e, dofs, c0, c1, c4, d3, d4):
+    """``out[ro] += c0 a_0 + c1 a_1 + c4 a_4`` and ``out[ro + 1] += d3 a_3 + d4 a_4``: the
+    two rows of a Jacobian-like pair (``dphi1/dq``, ``dphi2/dq``) from field coefficients."""
     if e < 0:
-        out[:] = 0.0
         return
-    u0 = u1 = u2 = 0.0
     for k in range(6, 10):
-        i = el_dofs[e, k]
+        i = dofs[e, k]
         if i >= 0:
-            qi = q[i]
-            u0 += vals[0, k] * qi
-            u1 += vals[1, k] * qi
-            u2 += vals[2, k] * qi
-    w0 = w1 = w2 = 0.0
+            out[ro, i] += c0 * V[iv, 0, k] + c1 * V[iv, 1, k]
     for k in range(6):
-        i = el_dofs[e, k]
+        i = dofs[e, k]
         if i >= 0:
-            qi = q[i]
-            w0 += vals[3, k] * qi
-            w1 += vals[4, k] * qi
-            w2 += vals[5, k] * qi
-    out[0] = u0
-    out[1] = u1
-    out[2] = u2
-    out[3] = w0
-    out[4] = w1
-    out[5] = w2
+            out[ro, i] += c4 * V[iv, 4, k]
+            out[ro + 1, i] += d3 * V[iv, 3, k] + d4 * V[iv, 4, k]
 
 
 @jit
-def scatter(vec, vals, f, e, el_dofs, coef):
-    """``vec += coef * a_f`` for field ``f`` of element ``e`` (``vals`` as in point_basis)."""
-    if e < 0 or coef == 0.0:
-        return
-    k0, k1 = (6, 10) if f < 3 else (0, 6)
-    for k in range(k0, k1):
-        i = el_dofs[e, k]
-        if i >= 0:
-            vec[i] += coef * vals[f, k]
-
-
-@jit
-def contact_position(F, alpha, beta, Rbar, so):
-    """``(g1, g2)`` from the field values ``F``."""
-    g1 = alpha * F[0] + beta * F[4] + so * Rbar * F[1] * F[4]
-    g2 = F[3] - 0.5 * so * Rbar * F[4] * F[4]
+def contact_position(Fs, j, alpha, beta, Rbar, so):
+    """``(g1, g2)`` from the field values ``Fs[j]``."""
+    g1 = alpha * Fs[j, 0] + beta * Fs[j, 4] + so * Rbar * Fs[j, 1] * Fs[j, 4]
+    g2 = Fs[j, 3] - 0.5 * so * Rbar * Fs[j, 4] * Fs[j, 4]
     return g1, g2
 
 
 @jit
-def contact_jacobian(F, vals, e, el_dofs, alpha, beta, Rbar, so, J1q, J2q):
-    """Exact Jacobian at one state: returns ``(dphi1/dY, dphi2/dY)``, fills ``dphi_i/dq``."""
-    for i in range(J1q.shape[0]):
-        J1q[i] = 0.0
-        J2q[i] = 0.0
-    if e < 0:
-        return 1.0, 0.0
-    scatter(J1q, vals, 0, e, el_dofs, alpha)
-    scatter(J1q, vals, 4, e, el_dofs, beta + so * Rbar * F[1])
-    scatter(J1q, vals, 1, e, el_dofs, so * Rbar * F[4])
-    scatter(J2q, vals, 3, e, el_dofs, 1.0)
-    scatter(J2q, vals, 4, e, el_dofs, -so * Rbar * F[4])
-    J1Y = 1.0 + alpha * F[1] + beta * F[5] + so * Rbar * (F[2] * F[4] + F[1] * F[5])
-    J2Y = F[4] - so * Rbar * F[4] * F[5]
-    return J1Y, J2Y
+def jacobian(Fs, j, alpha, beta, Rbar, so):
+    """Exact Jacobian at the state of ``Fs[j]``: ``(J1Y, J2Y, c0, c1, c4, d3, d4)`` with
+    ``dphi1/dq = c0 a_0 + c1 a_1 + c4 a_4`` and ``dphi2/dq = d3 a_3 + d4 a_4``."""
+    u1S, u1SS, u2S, u2SS = Fs[j, 1], Fs[j, 2], Fs[j, 4], Fs[j, 5]
+    J1Y = 1.0 + alpha * u1S + beta * u2SS + so * Rbar * (u1SS * u2S + u1S * u2SS)
+    J2Y = u2S - so * Rbar * u2S * u2SS
+    return (J1Y, J2Y, alpha, so * Rbar * u2S, beta + so * Rbar * u1S, 1.0,
+            -so * Rbar * u2S)
 
 
 @jit
-def discrete_derivative(Y0, Y1, vals0, e0, vals1, e1, el_dofs, F0, F1, Fb0, Fb1,
-                        alpha, beta, Rbar, so, dY_small, c1, c2):
+def discrete_derivative(Y0, Y1, Fs, alpha, beta, Rbar, so, dY_small):
     """Discrete derivative ``G`` of ``phi`` between states 0 and 1 (module docstring).
 
-    ``F0, F1``: fields of each state with its own ``q``; ``Fb0, Fb1``: fields at ``Y0, Y1``
-    evaluated with ``q_bar = (q0 + q1)/2``. Fills the q-parts ``c1, c2`` (shape ``(n,)``) and
-    returns the Y-parts ``(G1Y, G2Y)``. Where ``|Y1 - Y0| < dY_small`` the secant is replaced
-    by the midpoint derivative, which differs from it by ``O(dY^2)``.
+    ``Fs`` rows: 0, 1 the fields of each state with its own ``q``; 2, 3 the fields at ``Y0``,
+    ``Y1`` evaluated with ``q_bar = (q0 + q1)/2``. Returns ``(G1Y, G2Y, c0, c1, c4, d3, d4)``:
+    the q-parts are the average over both ends of ``c0 a_0 + c1 a_1 + c4 a_4`` (``G1q``) and
+    ``d3 a_3 + d4 a_4`` (``G2q``). Where ``|Y1 - Y0| < dY_small`` the secant is replaced by
+    the midpoint derivative, which differs from it by ``O(dY^2)``.
     """
     dY = Y1 - Y0
-    secant = abs(dY) >= dY_small
-    s0 = _secant(Fb0, Fb1, 0, 1, dY, secant)
-    s1 = _secant(Fb0, Fb1, 1, 2, dY, secant)
-    s3 = _secant(Fb0, Fb1, 3, 4, dY, secant)
-    s4 = _secant(Fb0, Fb1, 4, 5, dY, secant)
-    A1 = 0.5 * (F0[1] + F1[1])  # u1_S averaged over the step
-    B4 = 0.5 * (F0[4] + F1[4])  # u2_S averaged over the step
+    if abs(dY) >= dY_small:
+        s0 = (Fs[3, 0] - Fs[2, 0]) / dY
+        s1 = (Fs[3, 1] - Fs[2, 1]) / dY
+        s3 = (Fs[3, 3] - Fs[2, 3]) / dY
+        s4 = (Fs[3, 4] - Fs[2, 4]) / dY
+    else:
+        s0 = 0.5 * (Fs[2, 1] + Fs[3, 1])
+        s1 = 0.5 * (Fs[2, 2] + Fs[3, 2])
+        s3 = 0.5 * (Fs[2, 4] + Fs[3, 4])
+        s4 = 0.5 * (Fs[2, 5] + Fs[3, 5])
+    A1 = 0.5 * (Fs[0, 1] + Fs[1, 1])  # u1_S averaged over the step
+    B4 = 0.5 * (Fs[0, 4] + Fs[1, 4])  # u2_S averaged over the step
     G1Y = 1.0 + alpha * s0 + beta * s4 + so * Rbar * (A1 * s4 + B4 * s1)
     G2Y = s3 - so * Rbar * B4 * s4
-    for i in range(c1.shape[0]):
-        c1[i] = 0.0
-        c2[i] = 0.0
-    _add_half(c1, c2, vals0, e0, el_dofs, alpha, beta, Rbar, so, A1, B4)
-    _add_half(c1, c2, vals1, e1, el_dofs, alpha, beta, Rbar, so, A1, B4)
-    return G1Y, G2Y
-
-
-@jit
-def _add_half(c1, c2, vals, e, el_dofs, alpha, beta, Rbar, so, A1, B4):
-    # half of the q-part of G from one end of the step (G_q is the average of both ends)
-    scatter(c1, vals, 0, e, el_dofs, 0.5 * alpha)
-    scatter(c1, vals, 4, e, el_dofs, 0.5 * (beta + so * Rbar * A1))
-    scatter(c1, vals, 1, e, el_dofs, 0.5 * so * Rbar * B4)
-    scatter(c2, vals, 3, e, el_dofs, 0.5)
-    scatter(c2, vals, 4, e, el_dofs, -0.5 * so * Rbar * B4)
+    return G1Y, G2Y, alpha, so * Rbar * B4, beta + so * Rbar * A1, 1.0, -so * Rbar * B4

@@ -19,8 +19,7 @@ import numpy as np
 
 from ._jit import jit
 from .banded import band_matvec, band_solve, bordered_solve
-from .kinematics import (contact_jacobian, contact_position, discrete_derivative,
-                         field_values, point_basis, scatter)
+from .kinematics import combine, contact_position, discrete_derivative, fields, jacobian, point_basis
 
 
 @jit
@@ -54,8 +53,7 @@ def inverse_columns(LA, lo, hi, Dg, nD, Dg_old, nD_old, reuse, W_old, Wt, WDD, u
 
     With ``reuse`` (same ``A``), rows of DOFs already in ``Dg_old`` are copied from ``W_old``
     instead of solved again (the contact moving on by one element keeps two thirds of them).
-    Returns ``max |Wt|``: a bound on how far a unit change of the contact forces moves any
-    DOF."""
+    """
     for a in range(nD):
         src = -1
         if reuse:
@@ -70,44 +68,44 @@ def inverse_columns(LA, lo, hi, Dg, nD, Dg_old, nD_old, reuse, W_old, Wt, WDD, u
             unit[Dg[a]] = 1.0
             band_solve(LA, unit, unit, lo, hi)
             Wt[a, lo:hi] = unit[lo:hi]
-    wmax = 0.0
     for a in range(nD):
-        for i in range(lo, hi):
-            wmax = max(wmax, abs(Wt[a, i]))
         for b in range(nD):
             WDD[a, b] = Wt[a, Dg[b]]
-    return wmax
+
+
+# rows of the work array ``wk`` of newton_step (vectors on the neighbourhood D)
+(W_QD, W_VQD, W_DFD, W_P, W_C1, W_C2, W_GAM, W_GL, W_U1, W_U2, W_J1, W_J2, W_FY, W_EY, W_Z1,
+ W_Z2, W_WF, W_RP, W_Q1, W_QB, N_WORK) = range(21)
 
 
 @jit
-def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
-                span_start, h, n_el, n_spans, table, e_lo, n_loc, el_loc, nD,
-                qD, vqD, dfD, WDD, wmax, M, Iy, TR, Rbar, F1, F2, alpha, beta, so, tol,
-                max_it, q_scale, Y_scale, vals1, F1f, Fb0, Fb1, p, c1, c2, gam, gl, U1, U2,
-                J1q, J2q, fY, eY, Z1, Z2, wf, rp, q1D, qbD):
+def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, h, n_el,
+                n_spans, table, V, Fs, e_lo, n_loc, el_loc, nD, wk, WDD, M, Iy, TR, Rbar, F1,
+                F2, alpha, beta, so, tol, max_it, q_scale, Y_scale):
     """Newton iterations of one step from ``(Y, vY, y, vy)`` and the structure's state on
-    ``D`` (``qD``, ``vqD``; ``dfD = (A^{-1} bn)[D]``).
+    ``D`` (rows ``W_QD``, ``W_VQD`` of ``wk``; ``W_DFD``: ``(A^{-1} bn)[D]``).
 
+    ``V[0]``, ``Fs[0]``: shape functions and fields at the start of the step (element
+    ``e0``); ``V[1]`` and ``Fs[1..3]`` receive the end of the step (:mod:`vsi.core.kinematics`).
     Unknowns are ``dY`` and ``p = dq[D]``; the Jacobian of the predictor serves the whole
     step (chord Newton). The state is evaluated once more after the last correction, so the
-    returned multipliers and ``gam = c1 lam1 + c2 lam2`` belong to the returned state;
-    ``gl`` is the linearised ``gam`` of the last correction, for which ``p = dfD - W_DD gl``
-    holds exactly: the structure's full increment is formed with it, so that the structure
-    ends where the contact was evaluated and the Newton residual stays a small force on ``D``
-    (a mismatch of positions would be weighted by the whole contact force in the energy).
-    Converged when the last corrections of ``dY`` and ``p`` are below ``tol`` times their
-    scales. Returns
-    ``(converged, iterations, e1, dY, lam1, lam2, G1Y, G2Y)``; ``e1`` is ``-1`` if the
-    contact point left the elements of ``D``.
+    returned multipliers and ``gam = c1 lam1 + c2 lam2`` (row ``W_GAM``) belong to the
+    returned state; row ``W_GL`` is the linearised ``gam`` of the last correction, for which
+    ``p = dfD - W_DD gl`` holds exactly: the structure's full increment is formed with it, so
+    that the structure ends where the contact was evaluated and the Newton residual stays a
+    small force on ``D`` (a mismatch of positions would be weighted by the whole contact force
+    in the energy). Converged when the last corrections of ``dY`` and ``p`` are below ``tol``
+    times their scales. Returns ``(converged, iterations, e1, dY, lam1, lam2, G1Y, G2Y)``;
+    ``e1`` is ``-1`` if the contact point left the elements of ``D``.
     """
     k = 2.0 * M / dt**2
     kI = 2.0 * Iy / dt**2
     dY = v0 * dt if prescribed else vY * dt
     for a in range(nD):
-        p[a] = vqD[a] * dt
+        wk[W_P, a] = wk[W_VQD, a] * dt
     dY_small = 1e-9 * Y_scale
     e0l = e0 - e_lo
-    Gm = np.zeros(5)
+    G0 = G1 = G2 = G3 = Gdet = 0.0
     S = 1.0
     conv = False
     lam1 = lam2 = G1Y = G2Y = 0.0
@@ -115,87 +113,97 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
     it = 0
     while True:
         Y1 = Y + dY
-        e1 = point_basis(Y1, s, span_start, h, n_el, n_spans, table, vals1)
+        e1 = point_basis(Y1, s, span_start, h, n_el, n_spans, table, V, 1)
         e1l = e1 - e_lo
         if e1 < 0 or e1l < 0 or e1l >= n_loc:
             return False, it, -1, dY, lam1, lam2, G1Y, G2Y
         for a in range(nD):
-            q1D[a] = qD[a] + p[a]
-            qbD[a] = qD[a] + 0.5 * p[a]
-        field_values(vals1, e1l, el_loc, q1D, F1f)
-        field_values(vals1, e1l, el_loc, qbD, Fb1)
-        field_values(vals0, e0l, el_loc, qbD, Fb0)
-        g1, g2 = contact_position(F1f, alpha, beta, Rbar, so)
+            wk[W_Q1, a] = wk[W_QD, a] + wk[W_P, a]
+            wk[W_QB, a] = wk[W_QD, a] + 0.5 * wk[W_P, a]
+        fields(V, 1, e1l, el_loc, wk, W_Q1, Fs, 1)
+        fields(V, 0, e0l, el_loc, wk, W_QB, Fs, 2)
+        fields(V, 1, e1l, el_loc, wk, W_QB, Fs, 3)
+        g1, g2 = contact_position(Fs, 1, alpha, beta, Rbar, so)
         lam1 = k * (Y1 + g1 - y1 - dt * vy1) - F1
         lam2 = k * (Rbar + g2 - y2 - dt * vy2) - F2
-        G1Y, G2Y = discrete_derivative(Y, Y1, vals0, e0l, vals1, e1l, el_loc, F0, F1f,
-                                       Fb0, Fb1, alpha, beta, Rbar, so, dY_small, c1, c2)
+        G1Y, G2Y, c0, c1, c4, d3, d4 = discrete_derivative(Y, Y1, Fs, alpha, beta, Rbar, so,
+                                                           dY_small)
         for a in range(nD):
-            gam[a] = c1[a] * lam1 + c2[a] * lam2
-        if conv:
-            break
-        if it >= max_it:
+            wk[W_C1, a] = 0.0
+            wk[W_C2, a] = 0.0
+        combine(wk, W_C1, V, 0, e0l, el_loc, 0.5 * c0, 0.5 * c1, 0.5 * c4, 0.5 * d3, 0.5 * d4)
+        combine(wk, W_C1, V, 1, e1l, el_loc, 0.5 * c0, 0.5 * c1, 0.5 * c4, 0.5 * d3, 0.5 * d4)
+        for a in range(nD):
+            wk[W_GAM, a] = wk[W_C1, a] * lam1 + wk[W_C2, a] * lam2
+        if conv or it >= max_it:
             break
         # residual of the structure on D: p - dfD + W_DD gam
         for a in range(nD):
-            r = p[a] - dfD[a]
+            r = wk[W_P, a] - wk[W_DFD, a]
             for b in range(nD):
-                r += WDD[a, b] * gam[b]
-            rp[a] = -r
+                r += WDD[a, b] * wk[W_GAM, b]
+            wk[W_RP, a] = -r
         rY = kI * (dY - dt * vY) - TR + G1Y * lam1 + G2Y * lam2
         if it == 0:
-            J1Y, J2Y = contact_jacobian(F1f, vals1, e1l, el_loc, alpha, beta, Rbar, so,
-                                        J1q, J2q)
+            J1Y, J2Y, j0, j1, j4, i3, i4 = jacobian(Fs, 1, alpha, beta, Rbar, so)
             for a in range(nD):
-                U1[a] = k * c1[a]
-                U2[a] = k * c2[a]
-                fY[a] = k * (c1[a] * J1Y + c2[a] * J2Y)
-                eY[a] = k * (G1Y * J1q[a] + G2Y * J2q[a])
+                wk[W_J1, a] = 0.0
+                wk[W_J2, a] = 0.0
+            combine(wk, W_J1, V, 1, e1l, el_loc, j0, j1, j4, i3, i4)
+            w = 0.5 / dY if abs(dY) >= dY_small else 0.0
+            for a in range(nD):
+                wk[W_U1, a] = k * wk[W_C1, a]
+                wk[W_U2, a] = k * wk[W_C2, a]
+                wk[W_FY, a] = k * (wk[W_C1, a] * J1Y + wk[W_C2, a] * J2Y)
+                wk[W_EY, a] = k * (G1Y * wk[W_J1, a] + G2Y * wk[W_J2, a])
             # the multipliers act through shape functions that move with Y1 (geometric terms)
-            scatter(fY, vals1, 1, e1l, el_loc, 0.5 * lam1 * alpha)
-            scatter(fY, vals1, 5, e1l, el_loc, 0.5 * lam1 * beta)
-            scatter(fY, vals1, 4, e1l, el_loc, 0.5 * lam2)
-            if abs(dY) >= dY_small:
-                w = 0.5 / dY
-                scatter(eY, vals1, 0, e1l, el_loc, w * lam1 * alpha)
-                scatter(eY, vals0, 0, e0l, el_loc, -w * lam1 * alpha)
-                scatter(eY, vals1, 4, e1l, el_loc, w * lam1 * beta)
-                scatter(eY, vals0, 4, e0l, el_loc, -w * lam1 * beta)
-                scatter(eY, vals1, 3, e1l, el_loc, w * lam2)
-                scatter(eY, vals0, 3, e0l, el_loc, -w * lam2)
+            for kk in range(10):
+                i = el_loc[e1l, kk]
+                if i >= 0:
+                    wk[W_FY, i] += 0.5 * (lam1 * alpha * V[1, 1, kk] + lam1 * beta * V[1, 5, kk]
+                                          + lam2 * V[1, 4, kk])
+                    wk[W_EY, i] += w * (lam1 * alpha * V[1, 0, kk] + lam1 * beta * V[1, 4, kk]
+                                        + lam2 * V[1, 3, kk])
+                i = el_loc[e0l, kk]
+                if i >= 0:
+                    wk[W_EY, i] -= w * (lam1 * alpha * V[0, 0, kk] + lam1 * beta * V[0, 4, kk]
+                                        + lam2 * V[0, 3, kk])
             aY = kI + k * (G1Y * J1Y + G2Y * J2Y)
-            # reduced Jacobian [[aY, eY^T], [W fY, I + W k (c1 J1q^T + c2 J2q^T)]]:
-            # a rank-two update of the identity (Woodbury) with a border for dY (Schur)
+            # reduced Jacobian [[aY, eY^T], [W fY, I + W (U1 J1q^T + U2 J2q^T)]]: a rank-two
+            # update of the identity (Woodbury) with a border for dY (Schur complement)
             for a in range(nD):
                 z1 = z2 = zf = 0.0
                 for b in range(nD):
-                    z1 += WDD[a, b] * U1[b]
-                    z2 += WDD[a, b] * U2[b]
-                    zf += WDD[a, b] * fY[b]
-                Z1[a] = z1
-                Z2[a] = z2
-                wf[a] = zf
-            Gm[0] = 1.0 + _dot(J1q, Z1, nD)
-            Gm[1] = _dot(J1q, Z2, nD)
-            Gm[2] = _dot(J2q, Z1, nD)
-            Gm[3] = 1.0 + _dot(J2q, Z2, nD)
-            Gm[4] = Gm[0] * Gm[3] - Gm[1] * Gm[2]
-            _woodbury(wf, Z1, Z2, J1q, J2q, Gm, nD)
-            S = aY - _dot(eY, wf, nD)
-        _woodbury(rp, Z1, Z2, J1q, J2q, Gm, nD)
+                    z1 += WDD[a, b] * wk[W_U1, b]
+                    z2 += WDD[a, b] * wk[W_U2, b]
+                    zf += WDD[a, b] * wk[W_FY, b]
+                wk[W_Z1, a] = z1
+                wk[W_Z2, a] = z2
+                wk[W_WF, a] = zf
+            G0 = 1.0 + _dot(wk, W_J1, W_Z1, nD)
+            G1 = _dot(wk, W_J1, W_Z2, nD)
+            G2 = _dot(wk, W_J2, W_Z1, nD)
+            G3 = 1.0 + _dot(wk, W_J2, W_Z2, nD)
+            Gdet = G0 * G3 - G1 * G2
+            _woodbury(wk, W_WF, G0, G1, G2, G3, Gdet, nD)
+            S = aY - _dot(wk, W_EY, W_WF, nD)
+        _woodbury(wk, W_RP, G0, G1, G2, G3, Gdet, nD)
         dYc = 0.0
         if not prescribed:
-            dYc = (-rY - _dot(eY, rp, nD)) / S
+            dYc = (-rY - _dot(wk, W_EY, W_RP, nD)) / S
             for a in range(nD):
-                rp[a] -= wf[a] * dYc
+                wk[W_RP, a] -= wk[W_WF, a] * dYc
         zmax = 0.0
+        s1 = s2 = 0.0
         for a in range(nD):
-            p[a] += rp[a]
-            zmax = max(zmax, abs(rp[a]))
-        s1 = _dot(J1q, rp, nD)
-        s2 = _dot(J2q, rp, nD)
+            z = wk[W_RP, a]
+            wk[W_P, a] += z
+            zmax = max(zmax, abs(z))
+            s1 += wk[W_J1, a] * z
+            s2 += wk[W_J2, a] * z
         for a in range(nD):
-            gl[a] = gam[a] + U1[a] * s1 + U2[a] * s2 + fY[a] * dYc
+            wk[W_GL, a] = (wk[W_GAM, a] + wk[W_U1, a] * s1 + wk[W_U2, a] * s2
+                           + wk[W_FY, a] * dYc)
         dY += dYc
         it += 1
         if not (np.isfinite(dYc) and np.isfinite(zmax)):
@@ -205,22 +213,22 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, vals0, F0, prescribed, v0,
 
 
 @jit
-def _dot(x, y, n):
+def _dot(wk, r1, r2, n):
     s = 0.0
     for i in range(n):
-        s += x[i] * y[i]
+        s += wk[r1, i] * wk[r2, i]
     return s
 
 
 @jit
-def _woodbury(w, Z1, Z2, V1, V2, G, n):
-    # w <- w - Z G^{-1} V^T w: the inverse of (I + Z1 V1^T + Z2 V2^T) applied to w
-    r1 = _dot(V1, w, n)
-    r2 = _dot(V2, w, n)
-    s1 = (G[3] * r1 - G[1] * r2) / G[4]
-    s2 = (-G[2] * r1 + G[0] * r2) / G[4]
+def _woodbury(wk, r, G0, G1, G2, G3, Gdet, n):
+    # row r <- (I + Z1 J1^T + Z2 J2^T)^{-1} row r, with G = I + V^T Z (2 x 2, determinant Gdet)
+    r1 = _dot(wk, W_J1, r, n)
+    r2 = _dot(wk, W_J2, r, n)
+    s1 = (G3 * r1 - G1 * r2) / Gdet
+    s2 = (-G2 * r1 + G0 * r2) / Gdet
     for i in range(n):
-        w[i] -= Z1[i] * s1 + Z2[i] * s2
+        wk[r, i] -= wk[W_Z1, i] * s1 + wk[W_Z2, i] * s2
 
 
 @jit
