@@ -22,7 +22,11 @@ number of spans:
   still grow: ``|u2(x)| <= sum_i A_i |phi_i(x)|`` with the modal amplitudes
   ``A_i = sqrt(eta_i^2 + v_i^2 / omega_i^2)``, which the midpoint rule never lets grow (it
   conserves each undamped mode's energy and damping only removes energy), so a span whose
-  bound is below the largest deflection it already had can be dropped for good.
+  bound is below the largest deflection it already had can be dropped for good, and so can
+  each point of a tracked span whose own bound is. At the other points the ``N_LOW`` modes of
+  largest bound are summed every step and the rest is bounded: only where that sum, less the
+  bound of the rest, could beat the span's largest deflection is the full sum formed. The
+  result is the same as summing every mode at every point and step.
 """
 
 import numpy as np
@@ -33,6 +37,8 @@ from .integrator import H_DISS, H_KB, H_KBF, H_MID, H_T, H_UB, H_UBF
 
 # re-check the deflection bound of tracked spans every so many rows (it decays with damping)
 BOUND_EVERY = 64
+# modes summed at every step at the points of a tracked span (the rest is bounded)
+N_LOW = 6
 
 
 @jit
@@ -56,7 +62,7 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
     ``Phi[t]`` (``nb x nb``, columns mass-normalised modes on the span's DOF block), ``w2[t]``
     (``omega^2``, rad^2/s^2), ``P_eval[t]`` (``u2`` of each mode at the nodes and element
     midpoints, ``n_pts x nb``), ``P_mid`` (``u2`` of each mode of the first span at its
-    midspan). Updates ``span_min_u2`` and returns the smallest ``u2`` seen on spans behind.
+    midspan). Updates ``span_min_u2`` and returns its smallest value.
     """
     n_spans = span_dofs.shape[0]
     n_types, nb = w2.shape
@@ -67,12 +73,17 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
     Mq = np.zeros(q.shape[0])
     Mv = np.zeros(q.shape[0])
     peak = np.zeros((n_types, nb))  # max |u2| of each mode over the evaluation points
+    # the modes with a deflection at all come first (vsi.fem.modal; the axial ones have
+    # none): only they are followed span by span
+    n_shows = np.zeros(n_types, dtype=np.int64)
     for t_ in range(n_types):
         for i in range(nb):
             m = 0.0
             for j in range(n_pts):
                 m = max(m, abs(P_eval[t_, j, i]))
             peak[t_, i] = m
+            if m > 0.0 or (t_ == span_type[0] and P_mid[i] != 0.0):
+                n_shows[t_] = i + 1
     for s in range(n_spans):
         if leave_row[s] < 0 or leave_row[s] >= nrow - 1:
             continue
@@ -94,27 +105,50 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
     Svv = np.zeros((n_types, nb))
     behind = np.zeros(n_types, dtype=np.int64)
     tracked = np.zeros(n_spans, dtype=np.bool_)
+    n_low = min(N_LOW, nb)
+    low_modes = np.zeros((n_spans, n_low), dtype=np.int64)
+    B_rest = np.zeros((n_spans, n_pts))
+    active = np.zeros((n_spans, n_pts), dtype=np.bool_)
+    B_full = np.zeros((n_spans, n_pts))
+    B_span = np.zeros(n_spans)
+    is_low = np.zeros((n_spans, nb), dtype=np.bool_)
     diss = 0.0
-    low = 0.0
+    # the propagators of the last step size (nearly every step has the nominal one), one
+    # contiguous array per entry so that the update of the moments vectorises
+    T = np.zeros((4, n_types, nb))
+    cdt = np.zeros((n_types, nb))
+    dt_T = -1.0
+    damped = a0 > 0.0 or a1 > 0.0
     for r in range(1, nrow):
         dt = hist[r, H_T] - hist[r - 1, H_T]
         if dt > 0.0:
+            if dt != dt_T:
+                for t_ in range(n_types):
+                    for i in range(nb):
+                        c = a0 + a1 * w2[t_, i]
+                        T[0, t_, i], T[1, t_, i], T[2, t_, i], T[3, t_, i] = _propagator(
+                            dt, w2[t_, i], c)
+                        cdt[t_, i] = c / dt
+                dt_T = dt
             for t_ in range(n_types):
                 if behind[t_] == 0:
                     continue
+                if damped:
+                    for i in range(nb):
+                        d1 = T[0, t_, i] - 1.0
+                        T12 = T[1, t_, i]
+                        diss += cdt[t_, i] * (d1 * d1 * Sqq[t_, i] + 2.0 * d1 * T12 * Sqv[t_, i]
+                                              + T12 * T12 * Svv[t_, i])
                 for i in range(nb):
-                    c = a0 + a1 * w2[t_, i]
-                    T11, T12, T21, T22 = _propagator(dt, w2[t_, i], c)
+                    T11, T12, T21, T22 = T[0, t_, i], T[1, t_, i], T[2, t_, i], T[3, t_, i]
                     qq, qv, vv = Sqq[t_, i], Sqv[t_, i], Svv[t_, i]
-                    if c > 0.0:
-                        d1 = T11 - 1.0
-                        diss += c / dt * (d1 * d1 * qq + 2.0 * d1 * T12 * qv + T12 * T12 * vv)
                     Sqq[t_, i] = T11 * T11 * qq + 2.0 * T11 * T12 * qv + T12 * T12 * vv
                     Sqv[t_, i] = T11 * T21 * qq + (T11 * T22 + T12 * T21) * qv + T12 * T22 * vv
                     Svv[t_, i] = T21 * T21 * qq + 2.0 * T21 * T22 * qv + T22 * T22 * vv
             for s in range(n_spans):
                 if tracked[s] or (s == 0 and 0 <= leave_row[0] < r):
-                    _advance(eta[s], eta_v[s], dt, w2[span_type[s]], a0, a1)
+                    t_ = span_type[s]
+                    _advance(eta, eta_v, s, T, t_, n_shows[t_])
         for s in range(n_spans):
             if leave_row[s] == r and r < nrow - 1:
                 t_ = span_type[s]
@@ -123,24 +157,41 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
                     Sqq[t_, i] += eta[s, i] * eta[s, i]
                     Sqv[t_, i] += eta[s, i] * eta_v[s, i]
                     Svv[t_, i] += eta_v[s, i] * eta_v[s, i]
-                tracked[s] = _bound(eta[s], eta_v[s], w2[t_], peak[t_]) > -span_min_u2[s]
+                B_span[s] = _bound(eta[s], eta_v[s], w2[t_], peak[t_])
+                tracked[s] = B_span[s] > -span_min_u2[s]
+                if tracked[s]:
+                    _screen(eta[s], eta_v[s], w2[t_], P_eval[t_], peak[t_], low_modes[s],
+                            is_low[s], B_rest[s], B_full[s])
+                    for j in range(n_pts):
+                        active[s, j] = B_full[s, j] > -span_min_u2[s]
         # deflections of the spans that may still exceed their largest so far
         for s in range(n_spans):
             if not tracked[s] or leave_row[s] >= r:
                 continue
             t_ = span_type[s]
             for j in range(n_pts):
+                if not active[s, j]:
+                    continue
                 u = 0.0
-                for i in range(nb):
+                for m in range(n_low):
+                    i = low_modes[s, m]
+                    u += P_eval[t_, j, i] * eta[s, i]
+                if u - B_rest[s, j] >= span_min_u2[s]:
+                    continue  # the other modes cannot bring this point below the minimum
+                u = 0.0
+                for i in range(n_shows[t_]):
                     u += P_eval[t_, j, i] * eta[s, i]
                 if u < span_min_u2[s]:
                     span_min_u2[s] = u
-                low = min(low, u)
             if r % BOUND_EVERY == 0:
-                tracked[s] = _bound(eta[s], eta_v[s], w2[t_], peak[t_]) > -span_min_u2[s]
+                # the bounds hold for all later times, the minimum only falls: prune
+                tracked[s] = B_span[s] > -span_min_u2[s]
+                for j in range(n_pts):
+                    active[s, j] = active[s, j] and B_full[s, j] > -span_min_u2[s]
         if 0 <= leave_row[0] < r:
             u = 0.0
-            for i in range(nb):
+            t0 = span_type[0]
+            for i in range(n_shows[t0]):
                 u += P_mid[i] * eta[0, i]
             hist[r, H_MID] = u
         kb = ub = 0.0
@@ -153,16 +204,16 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
         hist[r, H_KB] += 0.5 * kb - hist[r, H_KBF]
         hist[r, H_UB] += 0.5 * ub - hist[r, H_UBF]
         hist[r, H_DISS] += diss
-    return low
+    return span_min_u2.min()
 
 
 @jit
-def _advance(eta, eta_v, dt, w2, a0, a1):
-    for i in range(eta.shape[0]):
-        T11, T12, T21, T22 = _propagator(dt, w2[i], a0 + a1 * w2[i])
-        x, v = eta[i], eta_v[i]
-        eta[i] = T11 * x + T12 * v
-        eta_v[i] = T21 * x + T22 * v
+def _advance(eta, eta_v, s, T, t_, n_modes):
+    # one step of the first n_modes modes of span s with the propagators of its type
+    for i in range(n_modes):
+        x, v = eta[s, i], eta_v[s, i]
+        eta[s, i] = T[0, t_, i] * x + T[1, t_, i] * v
+        eta_v[s, i] = T[2, t_, i] * x + T[3, t_, i] * v
 
 
 @jit
@@ -172,3 +223,26 @@ def _bound(eta, eta_v, w2, peak):
     for i in range(eta.shape[0]):
         b += np.sqrt(eta[i] * eta[i] + eta_v[i] * eta_v[i] / w2[i]) * peak[i]
     return b
+
+
+@jit
+def _screen(eta, eta_v, w2, P, peak, low_modes, is_low, B_rest, B_full):
+    """Pick the modes summed at every step (largest bound first) and bound, point by point,
+    all modes (``B_full``) and the others (``B_rest``)."""
+    nb = eta.shape[0]
+    n_low = low_modes.shape[0]
+    A = np.sqrt(eta * eta + eta_v * eta_v / w2)
+    order = np.argsort(-(A * peak))
+    for m in range(nb):
+        is_low[order[m]] = m < n_low
+    for m in range(n_low):
+        low_modes[m] = order[m]
+    for j in range(P.shape[0]):
+        full = rest = 0.0
+        for i in range(nb):
+            b = A[i] * abs(P[j, i])
+            full += b
+            if not is_low[i]:
+                rest += b
+        B_rest[j] = rest
+        B_full[j] = full

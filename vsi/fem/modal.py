@@ -28,7 +28,8 @@ class SpanModes:
     Phi : ndarray, shape (n_types, nb, nb)
         Mass-normalised modes on a span's block (``Phi^T M Phi = I``).
     w2 : ndarray, shape (n_types, nb)
-        Squared circular frequencies (rad^2/s^2).
+        Squared circular frequencies (rad^2/s^2); the modes that deflect the span (bending)
+        come first, in ascending order, then the axial ones.
     P_eval : ndarray, shape (n_types, 2 n_el, nb)
         ``u2`` of each mode at the start node and the midpoint of every element (where the
         time loop looks for the largest deflection).
@@ -61,9 +62,13 @@ def span_modes(mesh: Mesh) -> SpanModes:
             [np.arange(mesh.n_el), np.arange(mesh.n_el) + 0.5])
         order = np.argsort(S, kind="stable")
         B = basis_rows(mesh, S[order], s)[:, lo:hi]
-        Phi.append(Phi_t)
-        w2.append(w2_t)
-        P_eval.append(B @ Phi_t)
+        P_t = B @ Phi_t
+        # modes that deflect the span first (the axial ones do not): the free vibration
+        # follows just these, span by span, over a contiguous range
+        first = np.argsort(np.abs(P_t).max(axis=0) == 0.0, kind="stable")
+        Phi.append(Phi_t[:, first])
+        w2.append(w2_t[first])
+        P_eval.append(P_t[:, first])
     lo, hi = mesh.span_dofs[0]
     S_mid = 0.5 * (mesh.span_start[0] + mesh.span_end[0])
     P_mid = basis_rows(mesh, [S_mid], 0)[0, lo:hi] @ Phi[span_type[0]]
