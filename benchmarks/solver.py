@@ -377,8 +377,14 @@ def main(argv=None) -> int:
     print(f"   per-step cost fit: {a:.1f} us + {1e3 * b:.1f} ns x unknowns (worst misfit "
           f"{100 * misfit:.0f} %); last doubling of spans: unknowns x{unk_growth:.2f}, "
           f"cost per step x{step_growth:.2f}")
+    chain_step_ratio = chain[-1]["us_per_step"] / chain[0]["us_per_step"]
+    chain_steps_ratio = (chain[-1]["n_steps"] / n_max) / chain[0]["n_steps"]
+    res["scaling_summary"]["chain_per_step_ratio"] = chain_step_ratio
+    res["scaling_summary"]["chain_steps_per_span_ratio"] = chain_steps_ratio
     print(f"   chain: time per span crossed, {n_max} spans / 1 span = {chain_ratio:.2f}   "
-          f"(target nearly flat, <= 1.25: {'met' if chain_ratio <= 1.25 else 'NOT met'})")
+          f"(target nearly flat, <= 1.25: {'met' if chain_ratio <= 1.25 else 'NOT met'}); "
+          f"time per step x{chain_step_ratio:.2f}, steps per span x{chain_steps_ratio:.2f} "
+          f"(the vehicle slows down)")
     print(f"   continuous: time per span crossed, {n_max} spans / 1 span = {cont_ratio:.2f}   "
           f"(target at most linear, <= {n_max}: {'met' if cont_ratio <= n_max else 'NOT met'})")
 

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg
-import scipy.sparse
-import scipy.sparse.linalg
 
 from .fem.assembly import Mesh, assemble, axial_dofs, band_to_dense, bending_dofs
 from .guideway import Guideway
@@ -41,16 +39,18 @@ def _frequencies(mesh: Mesh, n: int, kind: str) -> np.ndarray:
         M = band_to_dense(mesh.M_band)[np.ix_(dofs, dofs)]
         w2 = scipy.linalg.eigh(K, M, eigvals_only=True, subset_by_index=[0, n - 1])
     else:
+        from scipy.sparse.linalg import eigsh  # only long guideways need it (slow import)
         K = _sparse(mesh.K_band)[dofs][:, dofs]
         M = _sparse(mesh.M_band)[dofs][:, dofs]
-        w2 = scipy.sparse.linalg.eigsh(K.tocsc(), k=n, M=M.tocsc(), sigma=0.0,
+        w2 = eigsh(K.tocsc(), k=n, M=M.tocsc(), sigma=0.0,
                                        which="LM", return_eigenvectors=False)
     return np.sort(np.sqrt(np.abs(w2))) / (2.0 * np.pi)
 
 
 def _sparse(band: np.ndarray):
+    from scipy.sparse import diags, triu
     n = band.shape[1]
-    diags = [band[d, : n - d] for d in range(band.shape[0])]
+    bands = [band[d, : n - d] for d in range(band.shape[0])]
     offsets = list(range(band.shape[0]))
-    L = scipy.sparse.diags(diags, [-o for o in offsets], shape=(n, n), format="csr")
-    return L + scipy.sparse.triu(L.T, k=1)
+    L = diags(bands, [-o for o in offsets], shape=(n, n), format="csr")
+    return L + triu(L.T, k=1)

@@ -3,8 +3,12 @@ a summary and the time history."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 STATUS_NAMES = {1: "exited", 2: "stalled", 3: "diverged", 4: "time_limit", 5: "contact_lost"}
 
@@ -66,13 +70,15 @@ class SimulationResult:
 
     @property
     def history(self) -> pd.DataFrame:
-        if not isinstance(self._history, pd.DataFrame):
+        if isinstance(self._history, dict):
+            import pandas as pd  # deferred: a run that never looks at it does not pay
             self._history = pd.DataFrame(self._history)
         return self._history
 
     @property
     def spans(self) -> pd.DataFrame:
-        if not isinstance(self._spans, pd.DataFrame):
+        if isinstance(self._spans, dict):
+            import pandas as pd
             self._spans = pd.DataFrame(self._spans)
         return self._spans
 
