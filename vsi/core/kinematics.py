@@ -78,20 +78,19 @@ def fields(V, iv, e, dofs, X, r, Fs, jf):
     (``dofs[e, k]``: index into ``X[r]`` of local DOF ``k``, ``-1`` where fixed)."""
     u0 = u1 = u2 = w0 = w1 = w2 = 0.0
     if e >= 0:
-        for k in range(6, 10):
+        for k in range(10):
             i = dofs[e, k]
-            if i >= 0:
-                x = X[r, i]
-                u0 += V[iv, 0, k] * x
-                u1 += V[iv, 1, k] * x
-                u2 += V[iv, 2, k] * x
-        for k in range(6):
-            i = dofs[e, k]
-            if i >= 0:
-                x = X[r, i]
+            if i < 0:
+                continue
+            x = X[r, i]
+            if k < 6:  # quintic DOF: bending fields
                 w0 += V[iv, 3, k] * x
                 w1 += V[iv, 4, k] * x
                 w2 += V[iv, 5, k] * x
+            else:  # cubic DOF: axial fields
+                u0 += V[iv, 0, k] * x
+                u1 += V[iv, 1, k] * x
+                u2 += V[iv, 2, k] * x
     Fs[jf, 0] = u0
     Fs[jf, 1] = u1
     Fs[jf, 2] = u2
