@@ -24,9 +24,10 @@ number of spans:
   conserves each undamped mode's energy and damping only removes energy), so a span whose
   bound is below the largest deflection it already had can be dropped for good, and so can
   each point of a tracked span whose own bound is. At the other points the ``N_LOW`` modes of
-  largest bound are summed every step and the rest is bounded: only where that sum, less the
-  bound of the rest, could beat the span's largest deflection is the full sum formed. The
-  result is the same as summing every mode at every point and step.
+  largest bound are stepped and summed every step and the rest is bounded: only where that
+  sum, less the bound of the rest, could beat the span's largest deflection are the other
+  modes brought up to date (a run of equal steps as one matrix power) and the full sum
+  formed. The result is that of summing every mode at every point and step.
 """
 
 import numpy as np
@@ -112,6 +113,13 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
     B_full = np.zeros((n_spans, n_pts))
     B_span = np.zeros(n_spans)
     is_low = np.zeros((n_spans, nb), dtype=np.bool_)
+    # the low modes of each tracked span, stepped every row on their own (contiguous), and
+    # the row up to which its full modal state is current (caught up when a point needs it)
+    lo_x = np.zeros((n_spans, n_low))
+    lo_v = np.zeros((n_spans, n_low))
+    lo_T = np.zeros((n_spans, n_low, 4))
+    lo_P = np.zeros((n_spans, n_pts, n_low))
+    synced = leave_row.copy()
     diss = 0.0
     # the propagators of the last step size (nearly every step has the nominal one), one
     # contiguous array per entry so that the update of the moments vectorises
@@ -130,6 +138,9 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
                             dt, w2[t_, i], c)
                         cdt[t_, i] = c / dt
                 dt_T = dt
+                for s in range(n_spans):
+                    if tracked[s]:
+                        _low_propagators(lo_T[s], T, span_type[s], low_modes[s])
             for t_ in range(n_types):
                 if behind[t_] == 0:
                     continue
@@ -145,10 +156,15 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
                     Sqq[t_, i] = T11 * T11 * qq + 2.0 * T11 * T12 * qv + T12 * T12 * vv
                     Sqv[t_, i] = T11 * T21 * qq + (T11 * T22 + T12 * T21) * qv + T12 * T22 * vv
                     Svv[t_, i] = T21 * T21 * qq + 2.0 * T21 * T22 * qv + T22 * T22 * vv
-            for s in range(n_spans):
-                if tracked[s] or (s == 0 and 0 <= leave_row[0] < r):
-                    t_ = span_type[s]
-                    _advance(eta, eta_v, s, T, t_, n_shows[t_])
+            if 0 <= leave_row[0] < r:
+                _advance(eta, eta_v, 0, T, span_type[0], n_shows[span_type[0]])
+                synced[0] = r
+            for s in range(1, n_spans):
+                if tracked[s]:
+                    for m in range(n_low):
+                        x, v = lo_x[s, m], lo_v[s, m]
+                        lo_x[s, m] = lo_T[s, m, 0] * x + lo_T[s, m, 1] * v
+                        lo_v[s, m] = lo_T[s, m, 2] * x + lo_T[s, m, 3] * v
         for s in range(n_spans):
             if leave_row[s] == r and r < nrow - 1:
                 t_ = span_type[s]
@@ -164,6 +180,13 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
                             is_low[s], B_rest[s], B_full[s])
                     for j in range(n_pts):
                         active[s, j] = B_full[s, j] > -span_min_u2[s]
+                    for m in range(n_low):
+                        i = low_modes[s, m]
+                        lo_x[s, m] = eta[s, i]
+                        lo_v[s, m] = eta_v[s, i]
+                        for j in range(n_pts):
+                            lo_P[s, j, m] = P_eval[t_, j, i]
+                    _low_propagators(lo_T[s], T, t_, low_modes[s])
         # deflections of the spans that may still exceed their largest so far
         for s in range(n_spans):
             if not tracked[s] or leave_row[s] >= r:
@@ -172,12 +195,16 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
             for j in range(n_pts):
                 if not active[s, j]:
                     continue
-                u = 0.0
-                for m in range(n_low):
-                    i = low_modes[s, m]
-                    u += P_eval[t_, j, i] * eta[s, i]
-                if u - B_rest[s, j] >= span_min_u2[s]:
-                    continue  # the other modes cannot bring this point below the minimum
+                if s > 0:
+                    u = 0.0
+                    for m in range(n_low):
+                        u += lo_P[s, j, m] * lo_x[s, m]
+                    if u - B_rest[s, j] >= span_min_u2[s]:
+                        continue  # the other modes cannot bring this point below the minimum
+                    if synced[s] < r:
+                        _catch_up(eta, eta_v, s, hist, synced[s], r, T, dt_T, w2[t_], a0, a1,
+                                  t_, n_shows[t_])
+                        synced[s] = r
                 u = 0.0
                 for i in range(n_shows[t_]):
                     u += P_eval[t_, j, i] * eta[s, i]
@@ -214,6 +241,52 @@ def _advance(eta, eta_v, s, T, t_, n_modes):
         x, v = eta[s, i], eta_v[s, i]
         eta[s, i] = T[0, t_, i] * x + T[1, t_, i] * v
         eta_v[s, i] = T[2, t_, i] * x + T[3, t_, i] * v
+
+
+@jit
+def _low_propagators(lo_T, T, t_, low_modes):
+    for m in range(low_modes.shape[0]):
+        for c in range(4):
+            lo_T[m, c] = T[c, t_, low_modes[m]]
+
+
+@jit
+def _catch_up(eta, eta_v, s, hist, r0, r1, T, dt_T, w2, a0, a1, t_, n_modes):
+    """Advance the first ``n_modes`` modes of span ``s`` from row ``r0`` to row ``r1``; a
+    run of ``k`` steps of one size is applied as ``T^k`` (by repeated squaring)."""
+    rr = r0 + 1
+    while rr <= r1:
+        dt = hist[rr, H_T] - hist[rr - 1, H_T]
+        k = 1
+        while rr + k <= r1 and hist[rr + k, H_T] - hist[rr + k - 1, H_T] == dt:
+            k += 1
+        rr += k
+        if not dt > 0.0:
+            continue
+        for i in range(n_modes):
+            if dt == dt_T:
+                T11, T12, T21, T22 = T[0, t_, i], T[1, t_, i], T[2, t_, i], T[3, t_, i]
+            else:
+                T11, T12, T21, T22 = _propagator(dt, w2[i], a0 + a1 * w2[i])
+            if k > 1:
+                T11, T12, T21, T22 = _power(T11, T12, T21, T22, k)
+            x, v = eta[s, i], eta_v[s, i]
+            eta[s, i] = T11 * x + T12 * v
+            eta_v[s, i] = T21 * x + T22 * v
+
+
+@jit
+def _power(T11, T12, T21, T22, k):
+    # k-th power of a 2 x 2 matrix by repeated squaring
+    P11, P12, P21, P22 = 1.0, 0.0, 0.0, 1.0
+    while k > 0:
+        if k & 1:
+            P11, P12, P21, P22 = (P11 * T11 + P12 * T21, P11 * T12 + P12 * T22,
+                                  P21 * T11 + P22 * T21, P21 * T12 + P22 * T22)
+        T11, T12, T21, T22 = (T11 * T11 + T12 * T21, T11 * T12 + T12 * T22,
+                              T21 * T11 + T22 * T21, T21 * T12 + T22 * T22)
+        k >>= 1
+    return P11, P12, P21, P22
 
 
 @jit
