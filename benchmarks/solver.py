@@ -18,7 +18,9 @@ after a warm-up run, medians over repeats (fewer repeats for the slow ``solve_iv
    once at that setting for comparison.
 4. A 10-span continuous guideway.
 5. Chains of simply supported spans and continuous guideways of 1, 2, 4, ..., 32 spans:
-   time per case, per span crossed, per step and per step and unknown.
+   time per case, per span crossed, per step and per step and unknown; then the ratios of
+   the targets (32 spans against one) measured with the 32-span runs interleaved with
+   one-span runs, so that both see the same machine.
 6. Cold start: a fresh ``python`` (warm numba cache) timed from before ``import vsi`` to the end
    of the first paper case, with the largest imports.
 """
@@ -230,6 +232,34 @@ def bench_case(n_spans: int, layout: str, repeats: int) -> dict:
             "velocity_drop_pct": s["velocity_drop_pct"]}
 
 
+def interleaved_per_span_ratio(n_spans: int, layout: str, rounds: int) -> dict:
+    """Time per span crossed on ``n_spans`` spans over that on one span, each round timing
+    the long case between two batches of one-span cases, so that both see the same machine
+    (a shared machine's speed drifts over the minutes the scaling table takes). Median of
+    the rounds' ratios."""
+    _, v = paper_case()
+    g1, gn = guideway(1, layout), guideway(n_spans, layout)
+    vsi.simulate(g1, v, V0)
+    vsi.simulate(gn, v, V0)
+    ratios = []
+    for _ in range(rounds):
+        ones = []
+        for _ in range(8):
+            t0 = time.perf_counter()
+            vsi.simulate(g1, v, V0)
+            ones.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        vsi.simulate(gn, v, V0)
+        tn = time.perf_counter() - t0
+        for _ in range(8):
+            t0 = time.perf_counter()
+            vsi.simulate(g1, v, V0)
+            ones.append(time.perf_counter() - t0)
+        ratios.append(tn / n_spans / statistics.median(ones))
+    return {"spans": n_spans, "layout": layout, "rounds": rounds,
+            "ratios": ratios, "median": statistics.median(ratios)}
+
+
 def bench_cold(runs: int) -> dict:
     env = dict(os.environ)
     results = []
@@ -381,10 +411,20 @@ def main(argv=None) -> int:
     chain_steps_ratio = (chain[-1]["n_steps"] / n_max) / chain[0]["n_steps"]
     res["scaling_summary"]["chain_per_step_ratio"] = chain_step_ratio
     res["scaling_summary"]["chain_steps_per_span_ratio"] = chain_steps_ratio
+    print(f"   from the table: time per span crossed, {n_max} spans / 1 span: chain "
+          f"{chain_ratio:.2f}, continuous {cont_ratio:.2f}; chain time per step "
+          f"x{chain_step_ratio:.2f}, steps per span x{chain_steps_ratio:.2f} (the vehicle "
+          f"slows down)")
+    ich = res["chain_interleaved"] = interleaved_per_span_ratio(
+        n_max, "simply_supported", 5 if not quick else 2)
+    ico = res["continuous_interleaved"] = interleaved_per_span_ratio(
+        n_max, "continuous", 3 if not quick else 1)
+    chain_ratio, cont_ratio = ich["median"], ico["median"]
+    print(f"   interleaved with one-span runs (median of {ich['rounds']} and {ico['rounds']} "
+          f"rounds):")
     print(f"   chain: time per span crossed, {n_max} spans / 1 span = {chain_ratio:.2f}   "
-          f"(target nearly flat, <= 1.25: {'met' if chain_ratio <= 1.25 else 'NOT met'}); "
-          f"time per step x{chain_step_ratio:.2f}, steps per span x{chain_steps_ratio:.2f} "
-          f"(the vehicle slows down)")
+          f"(target nearly flat, <= 1.25: {'met' if chain_ratio <= 1.25 else 'NOT met'}; "
+          f"rounds {' '.join(f'{x:.2f}' for x in ich['ratios'])})")
     print(f"   continuous: time per span crossed, {n_max} spans / 1 span = {cont_ratio:.2f}   "
           f"(target at most linear, <= {n_max}: {'met' if cont_ratio <= n_max else 'NOT met'})")
 
