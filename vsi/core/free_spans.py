@@ -124,6 +124,7 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
     # the propagators of the last step size (nearly every step has the nominal one), one
     # contiguous array per entry so that the update of the moments vectorises
     T = np.zeros((4, n_types, nb))
+    C = np.zeros((9, n_types, nb))
     cdt = np.zeros((n_types, nb))
     dt_T = -1.0
     damped = a0 > 0.0 or a1 > 0.0
@@ -134,9 +135,19 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
                 for t_ in range(n_types):
                     for i in range(nb):
                         c = a0 + a1 * w2[t_, i]
-                        T[0, t_, i], T[1, t_, i], T[2, t_, i], T[3, t_, i] = _propagator(
-                            dt, w2[t_, i], c)
+                        T11, T12, T21, T22 = _propagator(dt, w2[t_, i], c)
+                        T[0, t_, i], T[1, t_, i], T[2, t_, i], T[3, t_, i] = T11, T12, T21, T22
                         cdt[t_, i] = c / dt
+                        # S <- T S T^T on the moments (qq, qv, vv)
+                        C[0, t_, i] = T11 * T11
+                        C[1, t_, i] = 2.0 * T11 * T12
+                        C[2, t_, i] = T12 * T12
+                        C[3, t_, i] = T11 * T21
+                        C[4, t_, i] = T11 * T22 + T12 * T21
+                        C[5, t_, i] = T12 * T22
+                        C[6, t_, i] = T21 * T21
+                        C[7, t_, i] = 2.0 * T21 * T22
+                        C[8, t_, i] = T22 * T22
                 dt_T = dt
                 for s in range(n_spans):
                     if tracked[s]:
@@ -151,11 +162,10 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
                         diss += cdt[t_, i] * (d1 * d1 * Sqq[t_, i] + 2.0 * d1 * T12 * Sqv[t_, i]
                                               + T12 * T12 * Svv[t_, i])
                 for i in range(nb):
-                    T11, T12, T21, T22 = T[0, t_, i], T[1, t_, i], T[2, t_, i], T[3, t_, i]
                     qq, qv, vv = Sqq[t_, i], Sqv[t_, i], Svv[t_, i]
-                    Sqq[t_, i] = T11 * T11 * qq + 2.0 * T11 * T12 * qv + T12 * T12 * vv
-                    Sqv[t_, i] = T11 * T21 * qq + (T11 * T22 + T12 * T21) * qv + T12 * T22 * vv
-                    Svv[t_, i] = T21 * T21 * qq + 2.0 * T21 * T22 * qv + T22 * T22 * vv
+                    Sqq[t_, i] = C[0, t_, i] * qq + C[1, t_, i] * qv + C[2, t_, i] * vv
+                    Sqv[t_, i] = C[3, t_, i] * qq + C[4, t_, i] * qv + C[5, t_, i] * vv
+                    Svv[t_, i] = C[6, t_, i] * qq + C[7, t_, i] * qv + C[8, t_, i] * vv
             if 0 <= leave_row[0] < r:
                 _advance(eta, eta_v, 0, T, span_type[0], n_shows[span_type[0]])
                 synced[0] = r
