@@ -37,8 +37,9 @@ def acceleration(t: np.ndarray, v_mid: np.ndarray) -> np.ndarray:
     return a
 
 
-def history_columns(h: np.ndarray, E0: float) -> dict[str, np.ndarray]:
-    """The history's columns (name -> array, in order) from the kernel's rows ``h``.
+def history_columns(h: np.ndarray, E0: float) -> tuple[dict[str, np.ndarray], float]:
+    """The history's columns (name -> array, in order) from the kernel's rows ``h``, and
+    the energy scale the residual is relative to.
 
     ``E0`` is the vehicle's entry kinetic energy. ``energy_residual`` is the ledger's
     imbalance relative to the energy scale: the larger of ``E0`` and the largest magnitude of
@@ -66,11 +67,11 @@ def history_columns(h: np.ndarray, E0: float) -> dict[str, np.ndarray]:
         "energy_residual": balance / scale, "numerical_dissipation": h[:, c.H_NUMDISS],
         "constraint_drift": h[:, c.H_DRIFT],
         "newton_iterations": h[:, c.H_ITER].astype(np.int64),
-    }
+    }, scale
 
 
-def run_summary(status, info, col, span_speed, vehicle, v0, static_max, f1, guideway, dt,
-                n_el) -> dict:
+def run_summary(status, info, col, scale, span_speed, vehicle, v0, static_max, f1, guideway,
+                dt, n_el) -> dict:
     """The summary dict of a run (keys and units in ``vsi.UNITS``)."""
     c = core
     exited = status == "exited"
@@ -82,7 +83,6 @@ def run_summary(status, info, col, span_speed, vehicle, v0, static_max, f1, guid
     ratio = col["contact_force_y"] / vehicle.force_y if vehicle.force_y != 0.0 else None
     ratio_ok = ratio is not None and bool(np.isfinite(ratio).any())
     speed_on = col["Ydot"][:n_on]
-    scale = _energy_scale(col, ke0)
     return {
         "status": status,
         "entry_speed": v0,
@@ -118,11 +118,6 @@ def run_summary(status, info, col, span_speed, vehicle, v0, static_max, f1, guid
         "dt": dt,
         "elements_per_span": n_el,
     }
-
-
-def _energy_scale(col, ke0: float) -> float:
-    return max(ke0, _nan_reduce(np.nanmax, np.abs(col["work_external"])),
-               _nan_reduce(np.nanmax, np.abs(col["drive_work"])), 1e-300)
 
 
 def _nan_reduce(fn, x: np.ndarray) -> float:

@@ -129,8 +129,8 @@ def simulate(guideway: Guideway, vehicle: Vehicle, entry_speed: float,
         if int(info[core.I_STATUS]) == core.EXITED:
             info[core.I_E_STRUCT] = hist[nrow - 1, core.H_KB] + hist[nrow - 1, core.H_UB]
     status = STATUS_NAMES.get(int(info[core.I_STATUS]), "diverged")
-    columns = history_columns(hist[:nrow], vehicle.entry_kinetic_energy(v0))
-    summary = run_summary(status, info, columns, span_speed, vehicle, v0,
+    columns, scale = history_columns(hist[:nrow], vehicle.entry_kinetic_energy(v0))
+    summary = run_summary(status, info, columns, scale, span_speed, vehicle, v0,
                           _static_max(guideway, vehicle.force_y, n_el), f1, guideway, dt,
                           n_el)
     spans = {

@@ -112,7 +112,6 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
     active = np.zeros((n_spans, n_pts), dtype=np.bool_)
     B_full = np.zeros((n_spans, n_pts))
     B_span = np.zeros(n_spans)
-    is_low = np.zeros((n_spans, nb), dtype=np.bool_)
     # the low modes of each tracked span, stepped every row on their own (contiguous), and
     # the row up to which its full modal state is current (caught up when a point needs it)
     lo_x = np.zeros((n_spans, n_low))
@@ -187,7 +186,7 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
                 tracked[s] = B_span[s] > -span_min_u2[s]
                 if tracked[s]:
                     _screen(eta[s], eta_v[s], w2[t_], P_eval[t_], peak[t_], low_modes[s],
-                            is_low[s], B_rest[s], B_full[s])
+                            B_rest[s], B_full[s])
                     for j in range(n_pts):
                         active[s, j] = B_full[s, j] > -span_min_u2[s]
                     for m in range(n_low):
@@ -309,13 +308,14 @@ def _bound(eta, eta_v, w2, peak):
 
 
 @jit
-def _screen(eta, eta_v, w2, P, peak, low_modes, is_low, B_rest, B_full):
+def _screen(eta, eta_v, w2, P, peak, low_modes, B_rest, B_full):
     """Pick the modes summed at every step (largest bound first) and bound, point by point,
     all modes (``B_full``) and the others (``B_rest``)."""
     nb = eta.shape[0]
     n_low = low_modes.shape[0]
     A = np.sqrt(eta * eta + eta_v * eta_v / w2)
     order = np.argsort(-(A * peak))
+    is_low = np.zeros(nb, dtype=np.bool_)
     for m in range(nb):
         is_low[order[m]] = m < n_low
     for m in range(n_low):

@@ -97,6 +97,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
     Y, vY, t = 0.0, v0, 0.0
     s = 0
     lo, hi = span_dofs[0, 0], span_dofs[0, 1]
+    el_lo, el_hi = _block_elements(span_dofs, 0, n, n_el, el_dofs.shape[0])
     q2 = q.reshape((1, n))  # the same memory, as the row a kinematics routine reads
     V = np.zeros((2, 6, 10))  # shape functions at the start / end of the step
     Fs = np.zeros((4, 6))  # fields at the start / end of the step, at q_bar (kinematics)
@@ -310,7 +311,6 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
         hist[r, H_P] = P if prescribed else np.nan
         hist[r, H_ITER] = it
         hist[r, H_NUMDISS] = Numdiss
-        el_lo, el_hi = _block_elements(span_dofs, s, n, n_el, el_dofs.shape[0])
         min_u2 = min(min_u2, _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, Fs[0, 3], s,
                                              el_lo, el_hi))
         if not (np.isfinite(Y) and np.isfinite(vY) and np.isfinite(KB + UB)):
@@ -333,6 +333,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
                 KBF += KB
                 UBF += UB
                 lo, hi = span_dofs[s_new, 0], span_dofs[s_new, 1]
+                el_lo, el_hi = _block_elements(span_dofs, s_new, n, n_el, el_dofs.shape[0])
                 band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
             e0 = point_basis(Y, s_new, span_start, h, n_el, n_spans, table, V, 0)
             fields(V, 0, e0, el_dofs, q2, 0, Fs, 0)
