@@ -6,11 +6,19 @@ time loop steps the span under the vehicle alone; on a continuous guideway the b
 whole matrix. Cholesky ``A = L L^T`` costs ``O(n p^2)`` and a solve ``O(n p)`` for
 half-bandwidth ``p``. The factor keeps the *reciprocal* of its diagonal in row 0, so that a
 solve has no divisions.
+
+The loops of the routines called at every step run over unsigned indices (``U``): numba
+guards every signed index against negative wrap-around, and that test in the loop body keeps
+LLVM from vectorising it (the paired product of an 82-unknown span, half-bandwidth 5, took
+1.8 us with signed and 0.44 us with unsigned indices). All index arithmetic there stays
+unsigned: numba promotes a mix of ``uint64`` and ``int64`` to ``float64``.
 """
 
 import numpy as np
 
 from ._jit import jit
+
+U = np.uint64
 
 
 @jit
@@ -34,18 +42,20 @@ def band_pair_matvec(A, B, x, y, Ax, By, lo, hi):
     The lower and upper triangles go in separate loops, each free of loop-carried
     dependencies, so that they vectorise."""
     p1 = A.shape[0]
-    for i in range(lo, hi):
+    ulo, uhi = U(lo), U(hi)
+    for i in range(ulo, uhi):
         Ax[i] = A[0, i] * x[i]
         By[i] = B[0, i] * y[i]
-    for d in range(1, p1):
-        for j in range(lo, hi - d):
-            Ax[j] += A[d, j] * x[j + d]
-            By[j] += B[d, j] * y[j + d]
-        for j in range(lo, hi - d):
-            Ax[j + d] += A[d, j] * x[j]
-            By[j + d] += B[d, j] * y[j]
+    for d in range(1, min(p1, hi - lo)):
+        ud = U(d)
+        for j in range(ulo, uhi - ud):
+            Ax[j] += A[ud, j] * x[j + ud]
+            By[j] += B[ud, j] * y[j + ud]
+        for j in range(ulo, uhi - ud):
+            Ax[j + ud] += A[ud, j] * x[j]
+            By[j + ud] += B[ud, j] * y[j]
     ex = ey = 0.0
-    for i in range(lo, hi):
+    for i in range(ulo, uhi):
         ex += x[i] * Ax[i]
         ey += y[i] * By[i]
     return ex, ey
@@ -92,21 +102,72 @@ def band_cholesky(band, L, lo, hi):
 @jit
 def band_solve(L, b, x, lo, hi):
     """Solve ``L L^T x = b`` on the block with the factor of :func:`band_cholesky`; ``x``
-    may alias ``b``. The forward sweep is column-oriented (each solved entry updates the
-    ``p`` below it), which shortens the chain of dependent operations."""
-    p = L.shape[0] - 1
-    for i in range(lo, hi):
+    may alias ``b``.
+
+    Both sweeps are chains of dependent operations, one row after the other, so their
+    latency sets the cost. At half-bandwidth 5 (the guideway's, :mod:`vsi.fem.assembly`)
+    the last five solved entries are kept in registers and the newest is subtracted last,
+    which leaves one multiply-add and one multiply on the chain per row (2.5 times faster
+    than the general loop below).
+    """
+    if L.shape[0] == 6 and hi - lo > 5:
+        _solve_p5(L, b, x, U(lo), U(hi))
+        return
+    p = U(L.shape[0] - 1)
+    ulo, uhi = U(lo), U(hi)
+    for i in range(ulo, uhi):
         x[i] = b[i]
-    for j in range(lo, hi):
+    for j in range(ulo, uhi):
         xj = x[j] * L[0, j]
         x[j] = xj
-        for d in range(1, min(p, hi - 1 - j) + 1):
+        for d in range(U(1), min(p, uhi - U(1) - j) + U(1)):
             x[j + d] -= L[d, j] * xj
-    for i in range(hi - 1, lo - 1, -1):
+    for k in range(uhi - ulo):
+        i = uhi - U(1) - U(k)
         s = x[i]
-        for d in range(1, min(p, hi - 1 - i) + 1):
+        for d in range(U(1), min(p, uhi - U(1) - i) + U(1)):
             s -= L[d, i] * x[i + d]
         x[i] = s * L[0, i]
+
+
+@jit
+def _solve_p5(L, b, x, lo, hi):
+    # band_solve at half-bandwidth 5, hi - lo > 5 (unsigned lo, hi); x1 .. x5 hold the
+    # entries solved one to five rows before. Every row subtracts its terms in one order,
+    # the farthest first, so that a block solved alone and as part of a larger matrix with
+    # no entries between them give the same bits (free_spans="modal" vs "integrated")
+    one, two, three, four, five = U(1), U(2), U(3), U(4), U(5)
+    x1 = x2 = x3 = x4 = x5 = 0.0
+    for k in range(five):
+        i = lo + U(k)
+        s = b[i]
+        for m in range(k):  # the order of the loop below: the farthest entry first
+            d = U(k - m)
+            s -= L[d, i - d] * x[i - d]
+        xi = s * L[0, i]
+        x[i] = xi
+        x5, x4, x3, x2, x1 = x4, x3, x2, x1, xi
+    for i in range(lo + five, hi):
+        s = (b[i] - L[5, i - five] * x5 - L[4, i - four] * x4 - L[3, i - three] * x3
+             - L[2, i - two] * x2)
+        xi = (s - L[1, i - one] * x1) * L[0, i]
+        x[i] = xi
+        x5, x4, x3, x2, x1 = x4, x3, x2, x1, xi
+    for k in range(five):
+        i = hi - one - U(k)
+        s = x[i]
+        for m in range(k):
+            d = U(k - m)
+            s -= L[d, i] * x[i + d]
+        xi = s * L[0, i]
+        x[i] = xi
+        x5, x4, x3, x2, x1 = x4, x3, x2, x1, xi
+    for k in range(five, hi - lo):
+        i = hi - one - k
+        s = x[i] - L[5, i] * x5 - L[4, i] * x4 - L[3, i] * x3 - L[2, i] * x2
+        xi = (s - L[1, i] * x1) * L[0, i]
+        x[i] = xi
+        x5, x4, x3, x2, x1 = x4, x3, x2, x1, xi
 
 
 @jit

@@ -36,7 +36,7 @@ energy enters the ledger as that constant (columns ``H_KBF``, ``H_UBF``) until
 import numpy as np
 
 from ._jit import jit
-from .banded import band_cholesky, band_pair_matvec, band_quadratic, band_solve
+from .banded import U, band_cholesky, band_pair_matvec, band_quadratic, band_solve
 from .kinematics import combine, contact_position, fields, jacobian, point_basis
 from .step import (N_WORK, W_DFD, W_GL, W_J1, W_J2, W_QD, W_VQD, inverse_columns,
                    neighbourhood, newton_step, project_velocities)
@@ -183,8 +183,9 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
                 dt_fact, lo_fact = dt, lo
                 W_ok = False
             # free response of the structure over the step, and the elements it may visit
-            for i in range(lo, hi):
-                dfree[i] = 2.0 / dt * Mv[i] - Kq[i]
+            c_v = 2.0 / dt
+            for i in range(U(lo), U(hi)):
+                dfree[i] = c_v * Mv[i] - Kq[i]
             band_solve(LA, dfree, dfree, lo, hi)
             last = (s + 1) * n_el - 1
             reach = int(1.5 * max(speed, 0.0) * dt / h[s]) + 2
@@ -236,12 +237,12 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
             break
 
         # accept the step: the structure's increment on its whole block
-        for i in range(lo, hi):
+        for i in range(U(lo), U(hi)):
             dq[i] = dfree[i]
         for a in range(nD):
             ga = wk[W_GL, a]
             if ga != 0.0:
-                for i in range(lo, hi):
+                for i in range(U(lo), U(hi)):
                     dq[i] -= ga * Wt[a, i]
         Y1 = Y + dY
         g1, g2 = contact_position(Fs, 1, alpha, beta, Rbar, so)
@@ -258,8 +259,9 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
             Diss += (a0 * band_quadratic(M_band, dq, lo, hi)
                      + a1 * band_quadratic(K_band, dq, lo, hi)) / dt
         Wext += F1 * (y1n - y1) + F2 * (y2n - y2) + TR * dY
-        for i in range(lo, hi):
-            vq[i] = 2.0 * dq[i] / dt - vq[i]
+        c_v = 2.0 / dt
+        for i in range(U(lo), U(hi)):
+            vq[i] = c_v * dq[i] - vq[i]
             q[i] += dq[i]
         y1, y2 = y1n, y2n
         Y, vY, t = Y1, vY_new, t + dt

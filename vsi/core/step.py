@@ -18,7 +18,7 @@ Sec. 3).
 import numpy as np
 
 from ._jit import jit
-from .banded import band_matvec, band_solve, bordered_solve
+from .banded import U, band_matvec, band_solve, bordered_solve
 from .kinematics import combine, contact_position, discrete_derivative, fields, jacobian, point_basis
 
 
@@ -101,7 +101,7 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, 
     k = 2.0 * M / dt**2
     kI = 2.0 * Iy / dt**2
     dY = v0 * dt if prescribed else vY * dt
-    for a in range(nD):
+    for a in range(U(nD)):
         wk[W_P, a] = wk[W_VQD, a] * dt
     dY_small = 1e-9 * Y_scale
     e0l = e0 - e_lo
@@ -117,7 +117,7 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, 
         e1l = e1 - e_lo
         if e1 < 0 or e1l < 0 or e1l >= n_loc:
             return False, it, -1, dY, lam1, lam2, G1Y, G2Y
-        for a in range(nD):
+        for a in range(U(nD)):
             wk[W_Q1, a] = wk[W_QD, a] + wk[W_P, a]
             wk[W_QB, a] = wk[W_QD, a] + 0.5 * wk[W_P, a]
         fields(V, 1, e1l, el_loc, wk, W_Q1, Fs, 1)
@@ -128,30 +128,30 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, 
         lam2 = k * (Rbar + g2 - y2 - dt * vy2) - F2
         G1Y, G2Y, c0, c1, c4, d3, d4 = discrete_derivative(Y, Y1, Fs, alpha, beta, Rbar, so,
                                                            dY_small)
-        for a in range(nD):
+        for a in range(U(nD)):
             wk[W_C1, a] = 0.0
             wk[W_C2, a] = 0.0
         combine(wk, W_C1, V, 0, e0l, el_loc, 0.5 * c0, 0.5 * c1, 0.5 * c4, 0.5 * d3, 0.5 * d4)
         combine(wk, W_C1, V, 1, e1l, el_loc, 0.5 * c0, 0.5 * c1, 0.5 * c4, 0.5 * d3, 0.5 * d4)
-        for a in range(nD):
+        for a in range(U(nD)):
             wk[W_GAM, a] = wk[W_C1, a] * lam1 + wk[W_C2, a] * lam2
         if conv or it >= max_it:
             break
         # residual of the structure on D: p - dfD + W_DD gam
-        for a in range(nD):
+        for a in range(U(nD)):
             r = wk[W_P, a] - wk[W_DFD, a]
-            for b in range(nD):
+            for b in range(U(nD)):
                 r += WDD[a, b] * wk[W_GAM, b]
             wk[W_RP, a] = -r
         rY = kI * (dY - dt * vY) - TR + G1Y * lam1 + G2Y * lam2
         if it == 0:
             J1Y, J2Y, j0, j1, j4, i3, i4 = jacobian(Fs, 1, alpha, beta, Rbar, so)
-            for a in range(nD):
+            for a in range(U(nD)):
                 wk[W_J1, a] = 0.0
                 wk[W_J2, a] = 0.0
             combine(wk, W_J1, V, 1, e1l, el_loc, j0, j1, j4, i3, i4)
             w = 0.5 / dY if abs(dY) >= dY_small else 0.0
-            for a in range(nD):
+            for a in range(U(nD)):
                 wk[W_U1, a] = k * wk[W_C1, a]
                 wk[W_U2, a] = k * wk[W_C2, a]
                 wk[W_FY, a] = k * (wk[W_C1, a] * J1Y + wk[W_C2, a] * J2Y)
@@ -171,9 +171,9 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, 
             aY = kI + k * (G1Y * J1Y + G2Y * J2Y)
             # reduced Jacobian [[aY, eY^T], [W fY, I + W (U1 J1q^T + U2 J2q^T)]]: a rank-two
             # update of the identity (Woodbury) with a border for dY (Schur complement)
-            for a in range(nD):
+            for a in range(U(nD)):
                 z1 = z2 = zf = 0.0
-                for b in range(nD):
+                for b in range(U(nD)):
                     z1 += WDD[a, b] * wk[W_U1, b]
                     z2 += WDD[a, b] * wk[W_U2, b]
                     zf += WDD[a, b] * wk[W_FY, b]
@@ -191,17 +191,17 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, 
         dYc = 0.0
         if not prescribed:
             dYc = (-rY - _dot(wk, W_EY, W_RP, nD)) / S
-            for a in range(nD):
+            for a in range(U(nD)):
                 wk[W_RP, a] -= wk[W_WF, a] * dYc
         zmax = 0.0
         s1 = s2 = 0.0
-        for a in range(nD):
+        for a in range(U(nD)):
             z = wk[W_RP, a]
             wk[W_P, a] += z
             zmax = max(zmax, abs(z))
             s1 += wk[W_J1, a] * z
             s2 += wk[W_J2, a] * z
-        for a in range(nD):
+        for a in range(U(nD)):
             wk[W_GL, a] = (wk[W_GAM, a] + wk[W_U1, a] * s1 + wk[W_U2, a] * s2
                            + wk[W_FY, a] * dYc)
         dY += dYc
@@ -215,7 +215,7 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, 
 @jit
 def _dot(wk, r1, r2, n):
     s = 0.0
-    for i in range(n):
+    for i in range(U(n)):
         s += wk[r1, i] * wk[r2, i]
     return s
 
@@ -227,7 +227,7 @@ def _woodbury(wk, r, G0, G1, G2, G3, Gdet, n):
     r2 = _dot(wk, W_J2, r, n)
     s1 = (G3 * r1 - G1 * r2) / Gdet
     s2 = (-G2 * r1 + G0 * r2) / Gdet
-    for i in range(n):
+    for i in range(U(n)):
         wk[r, i] -= wk[W_Z1, i] * s1 + wk[W_Z2, i] * s2
 
 

@@ -123,7 +123,9 @@ def assemble(guideway: Guideway, elements_per_span: int) -> Mesh:
         for j in range(n_el):
             a, b = node_dof[s, j], node_dof[s, j + 1]
             el_dofs[s * n_el + j] = np.concatenate((a[:3], b[:3], a[3:], b[3:]))
-    bw = max(_spread(el_dofs[:, :6]), _spread(el_dofs[:, 6:]))
+    # at least 5 (the bending family's spread from two elements per span on): the banded
+    # solve has a fast path for that half-bandwidth (vsi.core.banded)
+    bw = max(_spread(el_dofs[:, :6]), _spread(el_dofs[:, 6:]), 5)
     M_band = np.zeros((bw + 1, n_dofs))
     K_band = np.zeros((bw + 1, n_dofs))
     span_start = guideway.support_positions[:-1].copy()
