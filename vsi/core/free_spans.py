@@ -18,28 +18,34 @@ number of spans:
 * energies and dissipation need only the second moments of the modal states summed over the
   spans of one type (same length and section): ``S <- T S T^T`` per mode;
 * the first span's midspan deflection (a history column) follows that span alone;
-* the largest deflection of a span after the vehicle left it is tracked only while it can
-  still grow: ``|u2(x)| <= sum_i A_i |phi_i(x)|`` with the modal amplitudes
-  ``A_i = sqrt(eta_i^2 + v_i^2 / omega_i^2)``, which the midpoint rule never lets grow (it
-  conserves each undamped mode's energy and damping only removes energy), so a span whose
-  bound is below the largest deflection it already had can be dropped for good, and so can
-  each point of a tracked span whose own bound is. At the other points the ``N_LOW`` modes of
-  largest bound are stepped and summed every step and the rest is bounded: only where that
-  sum, less the bound of the rest, could beat the span's largest deflection are the other
-  modes brought up to date (a run of equal steps as one matrix power) and the full sum
-  formed. The result is that of summing every mode at every point and step.
+* the largest deflection of a span after the vehicle left it is found span by span, with
+  bounds that let most rows go unevaluated. Undamped, the midpoint rule conserves each
+  mode's energy; damped, it only removes energy. So the modal amplitudes
+  ``A_i = sqrt(eta_i^2 + v_i^2 / omega_i^2)`` never grow, and
+  ``|u2(x)| <= sum_i A_i |phi_i(x)|`` for all later times: a span, or a point of it, whose
+  bound is below the largest deflection it already had is done for good. At the other
+  points the ``N_LOW`` modes of largest bound are summed and the rest is bounded by its
+  amplitudes; and since the map of one step changes a mode's state by at most
+  ``rho_i = |T_i - I|`` (spectral norm, in the energy norm in which ``|T_i| <= 1``), ``k``
+  steps change that sum by at most ``k sum_low A_i rho_i |phi_i(x)|``. A point whose sum,
+  less the rest's bound, is that far above the span's minimum cannot beat it within ``k``
+  steps, so the low modes jump ``k`` rows at once (a run of equal steps as one matrix power),
+  and the full modal sum is formed, after bringing every mode up to date the same way, only
+  at rows where no bound excludes a new minimum. The result is that of summing every mode
+  at every point and step, at a cost that grows with the rows where a span comes close to
+  its largest deflection, not with the rows it spends behind the vehicle.
 """
 
 import numpy as np
 
 from ._jit import jit
-from .banded import band_matvec
+from .banded import U, band_matvec
 from .integrator import H_DISS, H_KB, H_KBF, H_MID, H_T, H_UB, H_UBF
 
-# re-check the deflection bound of tracked spans every so many rows (it decays with damping)
-BOUND_EVERY = 64
-# modes summed at every step at the points of a tracked span (the rest is bounded)
+# modes summed at the points of a tracked span (the rest is bounded)
 N_LOW = 6
+# binary powers T^(2^b), b < N_POW, of each mode's propagator at the nominal step
+N_POW = 16
 
 
 @jit
@@ -100,25 +106,24 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
                 v += Ph[j, i] * Mv[lo + j]
             eta[s, i] = x
             eta_v[s, i] = v
+    # each span's largest deflection after it was left (on copies: eta[0] is stepped below)
+    run_end = _run_ends(hist, nrow)
+    dt_ref = hist[1, H_T] - hist[0, H_T] if nrow > 1 else 0.0  # the nominal step
+    pow2 = np.zeros((n_types, nb, N_POW, 4))
+    for t_ in range(n_types):
+        pow2[t_] = _binary_powers(dt_ref, w2[t_], a0, a1, N_POW)
+    for s in range(n_spans):
+        if leave_row[s] < 0 or leave_row[s] >= nrow - 1:
+            continue
+        t_ = span_type[s]
+        span_min_u2[s] = _track_span(eta[s].copy(), eta_v[s].copy(), leave_row[s], nrow,
+                                     hist, run_end, dt_ref, pow2[t_], w2[t_], a0, a1,
+                                     P_eval[t_], peak[t_], n_shows[t_], span_min_u2[s])
     # second moments per type and mode: sum over spans behind of eta^2, eta v, v^2
     Sqq = np.zeros((n_types, nb))
     Sqv = np.zeros((n_types, nb))
     Svv = np.zeros((n_types, nb))
     behind = np.zeros(n_types, dtype=np.int64)
-    tracked = np.zeros(n_spans, dtype=np.bool_)
-    n_low = min(N_LOW, nb)
-    low_modes = np.zeros((n_spans, n_low), dtype=np.int64)
-    B_rest = np.zeros((n_spans, n_pts))
-    active = np.zeros((n_spans, n_pts), dtype=np.bool_)
-    B_full = np.zeros((n_spans, n_pts))
-    B_span = np.zeros(n_spans)
-    # the low modes of each tracked span, stepped every row on their own (contiguous), and
-    # the row up to which its full modal state is current (caught up when a point needs it)
-    lo_x = np.zeros((n_spans, n_low))
-    lo_v = np.zeros((n_spans, n_low))
-    lo_T = np.zeros((n_spans, n_low, 4))
-    lo_P = np.zeros((n_spans, n_pts, n_low))
-    synced = leave_row.copy()
     diss = 0.0
     # the propagators of the last step size (nearly every step has the nominal one), one
     # contiguous array per entry so that the update of the moments vectorises
@@ -148,9 +153,6 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
                         C[7, t_, i] = 2.0 * T21 * T22
                         C[8, t_, i] = T22 * T22
                 dt_T = dt
-                for s in range(n_spans):
-                    if tracked[s]:
-                        _low_propagators(lo_T[s], T, span_type[s], low_modes[s])
             for t_ in range(n_types):
                 if behind[t_] == 0:
                     continue
@@ -160,20 +162,14 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
                         T12 = T[1, t_, i]
                         diss += cdt[t_, i] * (d1 * d1 * Sqq[t_, i] + 2.0 * d1 * T12 * Sqv[t_, i]
                                               + T12 * T12 * Svv[t_, i])
-                for i in range(nb):
+                # unsigned indices: this loop vectorises (vsi.core.banded)
+                for i in range(U(nb)):
                     qq, qv, vv = Sqq[t_, i], Sqv[t_, i], Svv[t_, i]
                     Sqq[t_, i] = C[0, t_, i] * qq + C[1, t_, i] * qv + C[2, t_, i] * vv
                     Sqv[t_, i] = C[3, t_, i] * qq + C[4, t_, i] * qv + C[5, t_, i] * vv
                     Svv[t_, i] = C[6, t_, i] * qq + C[7, t_, i] * qv + C[8, t_, i] * vv
             if 0 <= leave_row[0] < r:
                 _advance(eta, eta_v, 0, T, span_type[0], n_shows[span_type[0]])
-                synced[0] = r
-            for s in range(1, n_spans):
-                if tracked[s]:
-                    for m in range(n_low):
-                        x, v = lo_x[s, m], lo_v[s, m]
-                        lo_x[s, m] = lo_T[s, m, 0] * x + lo_T[s, m, 1] * v
-                        lo_v[s, m] = lo_T[s, m, 2] * x + lo_T[s, m, 3] * v
         for s in range(n_spans):
             if leave_row[s] == r and r < nrow - 1:
                 t_ = span_type[s]
@@ -182,61 +178,15 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
                     Sqq[t_, i] += eta[s, i] * eta[s, i]
                     Sqv[t_, i] += eta[s, i] * eta_v[s, i]
                     Svv[t_, i] += eta_v[s, i] * eta_v[s, i]
-                B_span[s] = _bound(eta[s], eta_v[s], w2[t_], peak[t_])
-                tracked[s] = B_span[s] > -span_min_u2[s]
-                if tracked[s]:
-                    _screen(eta[s], eta_v[s], w2[t_], P_eval[t_], peak[t_], low_modes[s],
-                            B_rest[s], B_full[s])
-                    for j in range(n_pts):
-                        active[s, j] = B_full[s, j] > -span_min_u2[s]
-                    for m in range(n_low):
-                        i = low_modes[s, m]
-                        lo_x[s, m] = eta[s, i]
-                        lo_v[s, m] = eta_v[s, i]
-                        for j in range(n_pts):
-                            lo_P[s, j, m] = P_eval[t_, j, i]
-                    _low_propagators(lo_T[s], T, t_, low_modes[s])
-        # deflections of the spans that may still exceed their largest so far
-        for s in range(n_spans):
-            if not tracked[s] or leave_row[s] >= r:
-                continue
-            t_ = span_type[s]
-            for j in range(n_pts):
-                if not active[s, j]:
-                    continue
-                if s > 0:
-                    u = 0.0
-                    for m in range(n_low):
-                        u += lo_P[s, j, m] * lo_x[s, m]
-                    if u - B_rest[s, j] >= span_min_u2[s]:
-                        continue  # the other modes cannot bring this point below the minimum
-                    if synced[s] < r:
-                        _catch_up(eta, eta_v, s, hist, synced[s], r, T, dt_T, w2[t_], a0, a1,
-                                  t_, n_shows[t_])
-                        synced[s] = r
-                u = 0.0
-                for i in range(n_shows[t_]):
-                    u += P_eval[t_, j, i] * eta[s, i]
-                if u < span_min_u2[s]:
-                    span_min_u2[s] = u
-            if r % BOUND_EVERY == 0:
-                # the bounds hold for all later times, the minimum only falls: prune
-                tracked[s] = B_span[s] > -span_min_u2[s]
-                for j in range(n_pts):
-                    active[s, j] = active[s, j] and B_full[s, j] > -span_min_u2[s]
         if 0 <= leave_row[0] < r:
-            u = 0.0
             t0 = span_type[0]
-            for i in range(n_shows[t0]):
-                u += P_mid[i] * eta[0, i]
-            hist[r, H_MID] = u
+            hist[r, H_MID] = _dot4(eta, P_mid, 0, n_shows[t0])
         kb = ub = 0.0
         for t_ in range(n_types):
             if behind[t_] == 0:
                 continue
-            for i in range(nb):
-                kb += Svv[t_, i]
-                ub += w2[t_, i] * Sqq[t_, i]
+            kb += _dot4(Svv, None, t_, nb)
+            ub += _dot4(Sqq, w2, t_, nb)
         hist[r, H_KB] += 0.5 * kb - hist[r, H_KBF]
         hist[r, H_UB] += 0.5 * ub - hist[r, H_UBF]
         hist[r, H_DISS] += diss
@@ -244,44 +194,228 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
 
 
 @jit
-def _advance(eta, eta_v, s, T, t_, n_modes):
-    # one step of the first n_modes modes of span s with the propagators of its type
-    for i in range(n_modes):
-        x, v = eta[s, i], eta_v[s, i]
-        eta[s, i] = T[0, t_, i] * x + T[1, t_, i] * v
-        eta_v[s, i] = T[2, t_, i] * x + T[3, t_, i] * v
+def _track_span(x, v, r0, nrow, hist, run_end, dt_ref, pow2, w2, a0, a1, P, peak, n_modes,
+                low):
+    """Smallest ``u2`` of a span in free vibration at rows ``r0 + 1 .. nrow - 1``, or
+    ``low`` (its smallest so far) if smaller (module docstring).
+
+    ``x, v``: modal state at row ``r0`` (overwritten); ``P``: ``u2`` of each mode at the
+    evaluation points (``n_pts x nb``), ``peak``: its largest magnitude per mode; only the
+    first ``n_modes`` modes show in ``u2``. ``pow2``: binary powers of the propagators at the
+    step ``dt_ref`` (:func:`_advance_rows`).
+    """
+    all_modes = np.arange(n_modes)
+    nb = x.shape[0]
+    n_pts = P.shape[0]
+    if _bound(x, v, w2, peak) <= -low:
+        return low
+    n_low = min(N_LOW, nb)
+    low_modes = np.zeros(n_low, dtype=np.int64)
+    B_rest = np.zeros(n_pts)
+    B_full = np.zeros(n_pts)
+    _screen(x, v, w2, P, peak, low_modes, B_rest, B_full)
+    # the low modes, stepped on their own, their rate bounds and their values at the points
+    lx = np.zeros(n_low)
+    lv = np.zeros(n_low)
+    lw2 = np.zeros(n_low)
+    rate = np.zeros(n_low)
+    for m in range(n_low):
+        i = low_modes[m]
+        lx[m], lv[m], lw2[m] = x[i], v[i], w2[i]
+    r = r0 + 1
+    while r < nrow:  # the largest step norm of each low mode over the step sizes to come
+        dt = hist[r, H_T] - hist[r - 1, H_T]
+        if dt > 0.0:
+            for m in range(n_low):
+                rate[m] = max(rate[m], _step_norm(dt, lw2[m], a0 + a1 * lw2[m]))
+        r = run_end[r] + 1
+    for m in range(n_low):
+        i = low_modes[m]
+        rate[m] *= np.sqrt(x[i] * x[i] + v[i] * v[i] / w2[i])  # times the amplitude
+    pts = np.zeros(n_pts, dtype=np.int64)  # the points that may still beat the minimum
+    n_act = 0
+    for j in range(n_pts):
+        if B_full[j] > -low:
+            pts[n_act] = j
+            n_act += 1
+    lP = np.zeros((n_pts, n_low))
+    R = np.zeros(n_pts)
+    for a in range(n_act):
+        j = pts[a]
+        for m in range(n_low):
+            lP[a, m] = P[j, low_modes[m]]
+            R[a] += abs(lP[a, m]) * rate[m]
+    r_low = r_full = r0
+    r = r0 + 1
+    while r < nrow and n_act > 0:
+        _advance_rows(lx, lv, low_modes, w2, a0, a1, hist, run_end, r_low, r, dt_ref,
+                      pow2)
+        r_low = r
+        skip = nrow  # rows after r that no point can use
+        a = 0
+        while a < n_act:
+            u = 0.0
+            for m in range(n_low):
+                u += lP[a, m] * lx[m]
+            gap = u - B_rest[pts[a]] - low
+            if gap >= 0.0:
+                if R[a] > 0.0:
+                    skip = min(skip, int(gap / R[a]))
+                a += 1
+                continue
+            # the other modes could bring this point below the minimum: sum them all
+            _advance_rows(x, v, all_modes, w2, a0, a1, hist, run_end, r_full, r, dt_ref,
+                          pow2)
+            r_full = r
+            u = 0.0
+            j = pts[a]
+            for i in range(n_modes):
+                u += P[j, i] * x[i]
+            skip = 0
+            if u < low:
+                low = u
+                # points whose bound the new minimum excludes are done for good
+                n_keep = 0
+                a_next = 0
+                for b in range(n_act):
+                    if B_full[pts[b]] > -low:
+                        pts[n_keep] = pts[b]
+                        R[n_keep] = R[b]
+                        for m in range(n_low):
+                            lP[n_keep, m] = lP[b, m]
+                        n_keep += 1
+                    if b == a:
+                        a_next = n_keep  # go on with the next point kept
+                n_act = n_keep
+                a = a_next
+                continue
+            a += 1
+        r += 1 + skip
+    return low
 
 
 @jit
-def _low_propagators(lo_T, T, t_, low_modes):
-    for m in range(low_modes.shape[0]):
-        for c in range(4):
-            lo_T[m, c] = T[c, t_, low_modes[m]]
+def _run_ends(hist, nrow):
+    # run_end[r]: last row of the run of equal step sizes that row r belongs to
+    run_end = np.zeros(nrow, dtype=np.int64)
+    if nrow == 0:
+        return run_end
+    run_end[nrow - 1] = nrow - 1
+    for r in range(nrow - 2, 0, -1):
+        same = hist[r + 1, H_T] - hist[r, H_T] == hist[r, H_T] - hist[r - 1, H_T]
+        run_end[r] = run_end[r + 1] if same else r
+    return run_end
 
 
 @jit
-def _catch_up(eta, eta_v, s, hist, r0, r1, T, dt_T, w2, a0, a1, t_, n_modes):
-    """Advance the first ``n_modes`` modes of span ``s`` from row ``r0`` to row ``r1``; a
-    run of ``k`` steps of one size is applied as ``T^k`` (by repeated squaring)."""
+def _advance_rows(x, v, modes, w2, a0, a1, hist, run_end, r0, r1, dt_ref, pow2):
+    """Advance the states ``x[m], v[m]`` of modes ``modes[m]`` from row ``r0`` to row ``r1``.
+
+    A run of ``k`` steps of the reference size ``dt_ref`` is applied as ``T^k`` with the
+    binary powers ``pow2[i, b] = T_i^(2^b)`` (:func:`_binary_powers`), other steps one by one.
+    """
     rr = r0 + 1
+    n_b = pow2.shape[1]
     while rr <= r1:
+        k = min(run_end[rr], r1) - rr + 1
         dt = hist[rr, H_T] - hist[rr - 1, H_T]
-        k = 1
-        while rr + k <= r1 and hist[rr + k, H_T] - hist[rr + k - 1, H_T] == dt:
-            k += 1
         rr += k
         if not dt > 0.0:
             continue
-        for i in range(n_modes):
-            if dt == dt_T:
-                T11, T12, T21, T22 = T[0, t_, i], T[1, t_, i], T[2, t_, i], T[3, t_, i]
-            else:
-                T11, T12, T21, T22 = _propagator(dt, w2[i], a0 + a1 * w2[i])
+        if dt == dt_ref:
+            top = 1 << (n_b - 1)
+            for m in range(modes.shape[0]):
+                i = modes[m]
+                xi, vi = x[m], v[m]
+                kk = k
+                while kk > 0:
+                    b = n_b - 1 if kk >= top else 0
+                    if kk < top:
+                        while not (kk >> b) & 1:
+                            b += 1
+                    xi, vi = (pow2[i, b, 0] * xi + pow2[i, b, 1] * vi,
+                              pow2[i, b, 2] * xi + pow2[i, b, 3] * vi)
+                    kk -= 1 << b
+                x[m], v[m] = xi, vi
+            continue
+        for m in range(modes.shape[0]):
+            i = modes[m]
+            T11, T12, T21, T22 = _propagator(dt, w2[i], a0 + a1 * w2[i])
             if k > 1:
                 T11, T12, T21, T22 = _power(T11, T12, T21, T22, k)
-            x, v = eta[s, i], eta_v[s, i]
-            eta[s, i] = T11 * x + T12 * v
-            eta_v[s, i] = T21 * x + T22 * v
+            xi, vi = x[m], v[m]
+            x[m] = T11 * xi + T12 * vi
+            v[m] = T21 * xi + T22 * vi
+
+
+@jit
+def _binary_powers(dt, w2, a0, a1, n_b):
+    """``pow2[i, b] = T_i^(2^b)`` (entries ``T11, T12, T21, T22``) for every mode, step
+    ``dt``."""
+    nb = w2.shape[0]
+    pow2 = np.zeros((nb, n_b, 4))
+    for i in range(nb):
+        T11, T12, T21, T22 = _propagator(dt, w2[i], a0 + a1 * w2[i])
+        for b in range(n_b):
+            pow2[i, b, 0], pow2[i, b, 1], pow2[i, b, 2], pow2[i, b, 3] = T11, T12, T21, T22
+            T11, T12, T21, T22 = (T11 * T11 + T12 * T21, T11 * T12 + T12 * T22,
+                                  T21 * T11 + T22 * T21, T21 * T12 + T22 * T22)
+    return pow2
+
+
+@jit
+def _step_norm(dt, w2, c):
+    """``|T - I|``, spectral norm in the energy coordinates ``(omega eta, v)``: the most one
+    step of size ``dt`` (or less) can move a mode of amplitude 1."""
+    T11, T12, T21, T22 = _propagator(dt, w2, c)
+    w = np.sqrt(w2)
+    a, b, c_, d = T11 - 1.0, T12 * w, T21 / w, T22 - 1.0
+    # largest singular value of [[a, b], [c_, d]]
+    s = a * a + b * b + c_ * c_ + d * d
+    det = a * d - b * c_
+    return np.sqrt(0.5 * (s + np.sqrt(max(s * s - 4.0 * det * det, 0.0))))
+
+
+@jit
+def _dot4(A, w, r, n):
+    """``sum_{i < n} w_i A[r, i]`` with ``w_i = w[r, i]`` (``w`` 2-D), ``w[i]`` (1-D) or 1
+    (``None``), in four interleaved partial sums: one running sum would be a chain of ``n``
+    dependent additions on every row's path."""
+    s0 = s1 = s2 = s3 = 0.0
+    n4 = U(n - n % 4)
+    for i in range(U(0), n4, U(4)):
+        if w is None:
+            s0 += A[r, i]
+            s1 += A[r, i + U(1)]
+            s2 += A[r, i + U(2)]
+            s3 += A[r, i + U(3)]
+        elif w.ndim == 1:
+            s0 += w[i] * A[r, i]
+            s1 += w[i + U(1)] * A[r, i + U(1)]
+            s2 += w[i + U(2)] * A[r, i + U(2)]
+            s3 += w[i + U(3)] * A[r, i + U(3)]
+        else:
+            s0 += w[r, i] * A[r, i]
+            s1 += w[r, i + U(1)] * A[r, i + U(1)]
+            s2 += w[r, i + U(2)] * A[r, i + U(2)]
+            s3 += w[r, i + U(3)] * A[r, i + U(3)]
+    for i in range(n4, U(n)):
+        if w is None:
+            s0 += A[r, i]
+        elif w.ndim == 1:
+            s0 += w[i] * A[r, i]
+        else:
+            s0 += w[r, i] * A[r, i]
+    return (s0 + s1) + (s2 + s3)
+
+
+@jit
+def _advance(eta, eta_v, s, T, t_, n_modes):
+    # one step of the first n_modes modes of span s with the propagators of its type
+    for i in range(U(n_modes)):
+        x, v = eta[s, i], eta_v[s, i]
+        eta[s, i] = T[0, t_, i] * x + T[1, t_, i] * v
+        eta_v[s, i] = T[2, t_, i] * x + T[3, t_, i] * v
 
 
 @jit
