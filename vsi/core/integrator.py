@@ -166,6 +166,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
         if landing:
             dt = min((target - Y) / speed, 1.5 * dt_nom) if speed > 0.0 else dt
         ok = False
+        wide = False
         halvings = 0
         it = 0
         e1 = -1
@@ -190,6 +191,12 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
             last = (s + 1) * n_el - 1
             reach = int(1.5 * max(speed, 0.0) * dt / h[s]) + 2
             n_loc = min(reach, n_loc_max, last - e0 + 1)
+            # a step that cannot reach the end of its element needs that element alone: D
+            # has 10 DOFs instead of 15, and Newton's O(|D|^2) work halves (if an iterate
+            # leaves it all the same, the step is retried on the wider D)
+            e_end = span_start[s] + (e0 - s * n_el + 1) * h[s]
+            if not wide and Y + 2.0 * max(speed, 0.0) * dt < e_end:
+                n_loc = 1
             if not (W_ok and e0 == D_lo and n_loc == D_n):
                 Dg, Dg_old = Dg_old, Dg
                 Wt, W_old = W_old, Wt
@@ -208,6 +215,9 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
                 n_spans, table, V, Fs, D_lo, D_n, el_loc, nD, wk, WDD, M, Iy, TR, Rbar, F1,
                 F2, alpha, beta, so, tol, max_it, q_scale, Y_scale)
             if not conv:
+                if e1 < 0 and not wide:
+                    wide = True  # the contact point left the element: widen D, same dt
+                    continue
                 if halvings >= 6:
                     break
                 halvings += 1  # a hard step: retry it with half the step size
