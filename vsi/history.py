@@ -15,25 +15,27 @@ from .core import integrator as core
 
 
 def node_values(mid: np.ndarray) -> np.ndarray:
-    """Node values of midpoint quantities: the mean of the two steps around each node.
+    """Node values of midpoint quantities: the mean of the two steps around each node, or
+    the one that exists.
 
     ``mid[r]`` belongs to the step ending at row ``r`` (NaN after an impact or at the start).
     """
-    nxt = np.append(mid[1:], np.nan)
-    both = np.vstack([mid, nxt])
-    count = np.isfinite(both).sum(axis=0)
-    total = np.nansum(both, axis=0)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(count > 0, total / np.maximum(count, 1), np.nan)
+    nxt = np.empty_like(mid)
+    nxt[:-1] = mid[1:]
+    nxt[-1:] = np.nan
+    with np.errstate(invalid="ignore"):
+        mean = 0.5 * (mid + nxt)
+    return np.where(np.isnan(mid), nxt, np.where(np.isnan(nxt), mid, mean))
 
 
 def acceleration(t: np.ndarray, v_mid: np.ndarray) -> np.ndarray:
-    """``Yddot`` at the nodes from the midpoint velocities ``dY/dt`` of the steps around them."""
-    dt = np.diff(t, prepend=np.nan)
-    t_mid = t - 0.5 * dt
+    """``Yddot`` at the nodes from the midpoint velocities ``dY/dt`` of the steps around them:
+    the difference of the two over the time between the steps' midpoints."""
     a = np.full_like(t, np.nan)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        a[:-1] = (v_mid[1:] - v_mid[:-1]) / (t_mid[1:] - t_mid[:-1])
+    if len(t) > 2:
+        t_mid = 0.5 * (t[1:] + t[:-1])  # midpoint of the step ending at row r (r >= 1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            a[1:-1] = (v_mid[2:] - v_mid[1:-1]) / (t_mid[1:] - t_mid[:-1])
     return a
 
 

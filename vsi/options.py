@@ -19,11 +19,15 @@ class SolverOptions:
     elements_per_span : int
         Quintic/cubic Hermite elements on every span (default 16).
     dt : float or None
-        Time step (s). Default ``min(1 / (steps_per_period f_ax), h / (steps_per_element v0))``
-        with ``f_ax`` the lowest axial frequency of the guideway (the highest physical
-        frequency the vehicle excites strongly), ``h`` the shortest element and ``v0`` the
-        entry speed: the period of that mode and the passage over one element are both
-        resolved. The integrator is unconditionally stable and its steps conserve energy
+        Time step (s), the same on every span. Default: per span,
+        ``min(1 / (steps_per_period f_ax), h / (steps_per_element v))`` with ``f_ax`` the
+        lowest axial frequency of the guideway (the highest physical frequency the vehicle
+        excites strongly), ``h`` the span's element length and ``v`` the speed at which the
+        contact point enters the span (the entry speed on the first): the period of that mode
+        and the passage over one element are both resolved, with as many steps per element
+        on a span the vehicle crosses slowed down, or driven faster, as on the first. The
+        summary's ``dt`` is the first span's. The integrator is unconditionally stable and
+        its steps conserve energy
         exactly at any ``dt``; what ``energy_residual`` shows is the O(dt^2) correction that
         makes the velocities consistent at each change of span, which grows with the contact's
         stiffness relative to the vehicle (tiny for any physical vehicle, large only for,
@@ -39,7 +43,8 @@ class SolverOptions:
         Default 10: a free vehicle that needs ten times the rigid crossing time has stalled
         for any practical purpose.
     max_steps : int or None
-        Step limit; default ``2 t_max / dt + 1000``.
+        Step limit; default ``2 t_max / dt + 1000``, with the default ``dt`` of the shortest
+        elements at the entry speed.
     newton_tol : float
         Newton stops when the last correction is below ``newton_tol`` times the element length
         (for ``Y``) and times the static deflection scale (for ``q``). Default 1e-10.

@@ -90,10 +90,16 @@ def simulate(guideway: Guideway, vehicle: Vehicle, entry_speed: float,
     f1, f_ax = _lowest(guideway, n_el)
     L_total = guideway.length
     h_min = float(mesh.h.min())
-    dt = opts.dt or min(1.0 / (opts.steps_per_period * f_ax),
-                        h_min / (opts.steps_per_element * v0))
+    # the step: given, or per span (SolverOptions.dt); dt is the first span's, dt_min the
+    # shortest a span could get at the entry speed (it sizes the limits and the buffer)
+    dt_ax = 1.0 / (opts.steps_per_period * f_ax)
+    if opts.dt:
+        dt = dt_min = opts.dt
+    else:
+        dt = min(dt_ax, float(mesh.h[0]) / (opts.steps_per_element * v0))
+        dt_min = min(dt_ax, h_min / (opts.steps_per_element * v0))
     t_max = opts.t_max or opts.time_limit_factor * L_total / v0
-    max_steps = opts.max_steps or int(2.0 * t_max / dt) + 1000
+    max_steps = opts.max_steps or int(2.0 * t_max / dt_min) + 1000
 
     veh = _vehicle_vector(vehicle, opts)
     q_scale = _deflection_scale(guideway, vehicle)
@@ -104,9 +110,11 @@ def simulate(guideway: Guideway, vehicle: Vehicle, entry_speed: float,
     opt[core.O_STOPLOSS] = float(opts.stop_on_contact_loss)
     opt[core.O_PRESCRIBED] = float(motion == "prescribed")
     opt[core.O_QSCALE], opt[core.O_YSCALE] = q_scale, h_min
+    opt[core.O_DTAX] = dt_ax
+    opt[core.O_SPE] = 0.0 if opts.dt else opts.steps_per_element
     a0, a1 = _rayleigh(guideway.damping_ratio, f1)
     H_el, H_mid, e_mid = _evaluation_rows(guideway, n_el)
-    capacity = int(min(max_steps, 1.5 * L_total / (v0 * dt))) + 64
+    capacity = int(min(max_steps, 1.5 * L_total / (v0 * dt_min))) + 64
 
     chain = guideway.layout == "simply_supported" and guideway.n_spans > 1
     modal = chain and opts.free_spans == "modal"

@@ -44,7 +44,7 @@ from .integrator import H_DISS, H_KB, H_KBF, H_MID, H_T, H_UB, H_UBF
 
 # modes summed at the points of a tracked span (the rest is bounded)
 N_LOW = 6
-# binary powers T^(2^b), b < N_POW, of each mode's propagator at the nominal step
+# binary powers T^(2^b), b < N_POW, of a mode's propagator kept for the jumps of tracking
 N_POW = 16
 
 
@@ -108,17 +108,13 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
             eta_v[s, i] = v
     # each span's largest deflection after it was left (on copies: eta[0] is stepped below)
     run_end = _run_ends(hist, nrow)
-    dt_ref = hist[1, H_T] - hist[0, H_T] if nrow > 1 else 0.0  # the nominal step
-    pow2 = np.zeros((n_types, nb, N_POW, 4))
-    for t_ in range(n_types):
-        pow2[t_] = _binary_powers(dt_ref, w2[t_], a0, a1, N_POW)
     for s in range(n_spans):
         if leave_row[s] < 0 or leave_row[s] >= nrow - 1:
             continue
         t_ = span_type[s]
         span_min_u2[s] = _track_span(eta[s].copy(), eta_v[s].copy(), leave_row[s], nrow,
-                                     hist, run_end, dt_ref, pow2[t_], w2[t_], a0, a1,
-                                     P_eval[t_], peak[t_], n_shows[t_], span_min_u2[s])
+                                     hist, run_end, w2[t_], a0, a1, P_eval[t_], peak[t_],
+                                     n_shows[t_], span_min_u2[s])
     # second moments per type and mode: sum over spans behind of eta^2, eta v, v^2
     Sqq = np.zeros((n_types, nb))
     Sqv = np.zeros((n_types, nb))
@@ -194,17 +190,14 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
 
 
 @jit
-def _track_span(x, v, r0, nrow, hist, run_end, dt_ref, pow2, w2, a0, a1, P, peak, n_modes,
-                low):
+def _track_span(x, v, r0, nrow, hist, run_end, w2, a0, a1, P, peak, n_modes, low):
     """Smallest ``u2`` of a span in free vibration at rows ``r0 + 1 .. nrow - 1``, or
     ``low`` (its smallest so far) if smaller (module docstring).
 
     ``x, v``: modal state at row ``r0`` (overwritten); ``P``: ``u2`` of each mode at the
     evaluation points (``n_pts x nb``), ``peak``: its largest magnitude per mode; only the
-    first ``n_modes`` modes show in ``u2``. ``pow2``: binary powers of the propagators at the
-    step ``dt_ref`` (:func:`_advance_rows`).
+    first ``n_modes`` modes show in ``u2``.
     """
-    all_modes = np.arange(n_modes)
     nb = x.shape[0]
     n_pts = P.shape[0]
     if _bound(x, v, w2, peak) <= -low:
@@ -246,10 +239,14 @@ def _track_span(x, v, r0, nrow, hist, run_end, dt_ref, pow2, w2, a0, a1, P, peak
             lP[a, m] = P[j, low_modes[m]]
             R[a] += abs(lP[a, m]) * rate[m]
     r_low = r_full = r0
+    # binary powers of the propagators at the step of the last run jumped (_advance_rows)
+    low_dt = np.zeros(1)
+    low_pow = np.zeros((n_low, N_POW, 4))
+    full_dt = np.zeros(1)
+    full_pow = np.zeros((n_modes, N_POW, 4))
     r = r0 + 1
     while r < nrow and n_act > 0:
-        _advance_rows(lx, lv, low_modes, w2, a0, a1, hist, run_end, r_low, r, dt_ref,
-                      pow2)
+        _advance_rows(lx, lv, lw2, n_low, a0, a1, hist, run_end, r_low, r, low_dt, low_pow)
         r_low = r
         skip = nrow  # rows after r that no point can use
         a = 0
@@ -264,8 +261,8 @@ def _track_span(x, v, r0, nrow, hist, run_end, dt_ref, pow2, w2, a0, a1, P, peak
                 a += 1
                 continue
             # the other modes could bring this point below the minimum: sum them all
-            _advance_rows(x, v, all_modes, w2, a0, a1, hist, run_end, r_full, r, dt_ref,
-                          pow2)
+            _advance_rows(x, v, w2, n_modes, a0, a1, hist, run_end, r_full, r, full_dt,
+                          full_pow)
             r_full = r
             u = 0.0
             j = pts[a]
@@ -308,59 +305,57 @@ def _run_ends(hist, nrow):
 
 
 @jit
-def _advance_rows(x, v, modes, w2, a0, a1, hist, run_end, r0, r1, dt_ref, pow2):
-    """Advance the states ``x[m], v[m]`` of modes ``modes[m]`` from row ``r0`` to row ``r1``.
+def _advance_rows(x, v, w2, n, a0, a1, hist, run_end, r0, r1, pow_dt, pow2):
+    """Advance the modal states ``x[m], v[m]`` (``omega^2 = w2[m]``, ``m < n``) from row
+    ``r0`` to row ``r1``.
 
-    A run of ``k`` steps of the reference size ``dt_ref`` is applied as ``T^k`` with the
-    binary powers ``pow2[i, b] = T_i^(2^b)`` (:func:`_binary_powers`), other steps one by one.
+    A run of ``k`` equal steps is applied as ``T^k`` from the binary powers
+    ``pow2[m, b] = T_m^(2^b)`` of the propagators at the step ``pow_dt[0]``; they are
+    rebuilt when a run of several steps has another step size (one per span at most).
     """
     rr = r0 + 1
     n_b = pow2.shape[1]
+    top = 1 << (n_b - 1)
     while rr <= r1:
         k = min(run_end[rr], r1) - rr + 1
         dt = hist[rr, H_T] - hist[rr - 1, H_T]
         rr += k
         if not dt > 0.0:
             continue
-        if dt == dt_ref:
-            top = 1 << (n_b - 1)
-            for m in range(modes.shape[0]):
-                i = modes[m]
-                xi, vi = x[m], v[m]
-                kk = k
-                while kk > 0:
-                    b = n_b - 1 if kk >= top else 0
-                    if kk < top:
-                        while not (kk >> b) & 1:
-                            b += 1
-                    xi, vi = (pow2[i, b, 0] * xi + pow2[i, b, 1] * vi,
-                              pow2[i, b, 2] * xi + pow2[i, b, 3] * vi)
-                    kk -= 1 << b
-                x[m], v[m] = xi, vi
-            continue
-        for m in range(modes.shape[0]):
-            i = modes[m]
-            T11, T12, T21, T22 = _propagator(dt, w2[i], a0 + a1 * w2[i])
-            if k > 1:
-                T11, T12, T21, T22 = _power(T11, T12, T21, T22, k)
-            xi, vi = x[m], v[m]
-            x[m] = T11 * xi + T12 * vi
-            v[m] = T21 * xi + T22 * vi
+        if dt != pow_dt[0]:
+            if k == 1:
+                for m in range(n):
+                    T11, T12, T21, T22 = _propagator(dt, w2[m], a0 + a1 * w2[m])
+                    xm, vm = x[m], v[m]
+                    x[m] = T11 * xm + T12 * vm
+                    v[m] = T21 * xm + T22 * vm
+                continue
+            _binary_powers(dt, w2, n, a0, a1, pow2)
+            pow_dt[0] = dt
+        for m in range(n):
+            xm, vm = x[m], v[m]
+            kk = k
+            while kk > 0:
+                b = n_b - 1
+                if kk < top:  # the lowest set bit
+                    b = 0
+                    while not (kk >> b) & 1:
+                        b += 1
+                xm, vm = (pow2[m, b, 0] * xm + pow2[m, b, 1] * vm,
+                          pow2[m, b, 2] * xm + pow2[m, b, 3] * vm)
+                kk -= 1 << b
+            x[m], v[m] = xm, vm
 
 
 @jit
-def _binary_powers(dt, w2, a0, a1, n_b):
-    """``pow2[i, b] = T_i^(2^b)`` (entries ``T11, T12, T21, T22``) for every mode, step
-    ``dt``."""
-    nb = w2.shape[0]
-    pow2 = np.zeros((nb, n_b, 4))
-    for i in range(nb):
-        T11, T12, T21, T22 = _propagator(dt, w2[i], a0 + a1 * w2[i])
-        for b in range(n_b):
-            pow2[i, b, 0], pow2[i, b, 1], pow2[i, b, 2], pow2[i, b, 3] = T11, T12, T21, T22
+def _binary_powers(dt, w2, n, a0, a1, pow2):
+    """``pow2[m, b] = T_m^(2^b)`` (entries ``T11, T12, T21, T22``) for modes ``m < n``."""
+    for m in range(n):
+        T11, T12, T21, T22 = _propagator(dt, w2[m], a0 + a1 * w2[m])
+        for b in range(pow2.shape[1]):
+            pow2[m, b, 0], pow2[m, b, 1], pow2[m, b, 2], pow2[m, b, 3] = T11, T12, T21, T22
             T11, T12, T21, T22 = (T11 * T11 + T12 * T21, T11 * T12 + T12 * T22,
                                   T21 * T11 + T22 * T21, T21 * T12 + T22 * T22)
-    return pow2
 
 
 @jit
@@ -416,20 +411,6 @@ def _advance(eta, eta_v, s, T, t_, n_modes):
         x, v = eta[s, i], eta_v[s, i]
         eta[s, i] = T[0, t_, i] * x + T[1, t_, i] * v
         eta_v[s, i] = T[2, t_, i] * x + T[3, t_, i] * v
-
-
-@jit
-def _power(T11, T12, T21, T22, k):
-    # k-th power of a 2 x 2 matrix by repeated squaring
-    P11, P12, P21, P22 = 1.0, 0.0, 0.0, 1.0
-    while k > 0:
-        if k & 1:
-            P11, P12, P21, P22 = (P11 * T11 + P12 * T21, P11 * T12 + P12 * T22,
-                                  P21 * T11 + P22 * T21, P21 * T12 + P22 * T22)
-        T11, T12, T21, T22 = (T11 * T11 + T12 * T21, T11 * T12 + T12 * T22,
-                              T21 * T11 + T22 * T21, T21 * T12 + T22 * T22)
-        k >>= 1
-    return P11, P12, P21, P22
 
 
 @jit

@@ -53,7 +53,7 @@ RUNNING, EXITED, STALLED, DIVERGED, TIME_LIMIT, CONTACT_LOST = 0, 1, 2, 3, 4, 5
 V_M, V_IY, V_TR, V_RBAR, V_F1, V_F2, V_ALPHA, V_BETA, V_SO, V_WHEEL, N_VEH = range(11)
 # solver option vector
 (O_V0, O_DT, O_TMAX, O_MAXSTEPS, O_TOL, O_MAXIT, O_STOPLOSS, O_PRESCRIBED, O_QSCALE,
- O_YSCALE, N_OPT) = range(11)
+ O_YSCALE, O_DTAX, O_SPE, N_OPT) = range(13)
 # info vector returned
 (I_STATUS, I_NROWS, I_T, I_Y, I_EXIT_SPEED, I_E_STRUCT, I_LOST, I_LOST_AT, I_MIN_U2,
  I_FAIL_T, N_INFO) = range(11)
@@ -81,6 +81,9 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
     max_steps, tol, max_it = int(opt[O_MAXSTEPS]), opt[O_TOL], int(opt[O_MAXIT])
     stop_on_loss, prescribed = opt[O_STOPLOSS] > 0.5, opt[O_PRESCRIBED] > 0.5
     q_scale, Y_scale = opt[O_QSCALE], opt[O_YSCALE]
+    # O_DT is the step on the first span; with O_SPE > 0 every later span gets its own
+    # (span_step), from the speed at which the contact point enters it
+    dt_ax, spe = opt[O_DTAX], opt[O_SPE]
     damped = a0 > 0.0 or a1 > 0.0
 
     hist = np.empty((hist_capacity, N_HIST))
@@ -358,6 +361,8 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
             Wimp += drive
             Impact += carnot
             span_impact[s] = carnot
+            if spe > 0.0 and s_new < n_spans:
+                dt_nom = span_step(h[s_new], vY, spe, dt_ax, dt_nom)
             g1, g2 = contact_position(Fs, 0, alpha, beta, Rbar, so)
             y1n, y2n = Y + g1, Rbar + g2
             jump = F1 * (y1n - y1) + F2 * (y2n - y2)
@@ -390,6 +395,17 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
     info[I_MIN_U2] = min_u2
     info[I_FAIL_T] = fail_t
     return hist, info, span_speed, span_energy, span_min_u2, span_impact, leave_row, q, vq
+
+
+@jit
+def span_step(h, speed, steps_per_element, dt_ax, dt_prev):
+    """The nominal step on a span: ``min(dt_ax, h / (steps_per_element speed))``, so that
+    the contact point's passage over each element takes the same number of steps whatever
+    the vehicle's speed there (``dt_prev`` where that is not finite)."""
+    dt = h / (steps_per_element * speed) if speed > 0.0 else np.inf
+    if dt_ax > 0.0:
+        dt = min(dt, dt_ax)
+    return dt if np.isfinite(dt) and dt > 0.0 else dt_prev
 
 
 @jit
