@@ -16,7 +16,9 @@ which is what the time loop would have computed had it stepped the whole chain (
 number of spans:
 
 * energies and dissipation need only the second moments of the modal states summed over the
-  spans of one type (same length and section): ``S <- T S T^T`` per mode;
+  spans of one type (same length and section): ``S <- T S T^T`` per mode. Undamped, ``T``
+  turns ``v + i omega eta`` by an angle, so ``Svv + omega^2 Sqq`` stays constant and
+  ``(Svv - omega^2 Sqq) + 2 i omega Sqv`` turns by twice that angle: two numbers a mode;
 * the first span's midspan deflection (a history column) follows that span alone;
 * the largest deflection of a span after the vehicle left it is found span by span, with
   bounds that let most rows go unevaluated. Undamped, the midpoint rule conserves each
@@ -27,9 +29,12 @@ number of spans:
   points the ``N_LOW`` modes of largest bound are summed and the rest is bounded by its
   amplitudes; and since the map of one step changes a mode's state by at most
   ``rho_i = |T_i - I|`` (spectral norm, in the energy norm in which ``|T_i| <= 1``), ``k``
-  steps change that sum by at most ``k sum_low A_i rho_i |phi_i(x)|``. A point whose sum,
-  less the rest's bound, is that far above the span's minimum cannot beat it within ``k``
-  steps, so the low modes jump ``k`` rows at once (a run of equal steps as one matrix power),
+  steps change that sum by at most ``k R`` with ``R = sum_low A_i rho_i |phi_i(x)|``, and
+  within a run of equal steps its second differences are at most
+  ``R2 = sum_low A_i rho_i^2 |phi_i(x)|``, so that it stays above its value plus ``k`` times
+  its next step's change less ``R2 k (k - 1) / 2``. A point whose sum, less the rest's
+  bound, stays above the span's minimum by either bound for ``k`` steps cannot beat it
+  there, so the low modes jump ``k`` rows at once (a run of equal steps as one matrix power),
   and the full modal sum is formed, after bringing every mode up to date the same way, only
   at rows where no bound excludes a new minimum. The result is that of summing every mode
   at every point and step, at a cost that grows with the rows where a span comes close to
@@ -43,7 +48,7 @@ from .banded import U, band_matvec
 from .integrator import H_DISS, H_KB, H_KBF, H_MID, H_T, H_UB, H_UBF
 
 # modes summed at the points of a tracked span (the rest is bounded)
-N_LOW = 6
+N_LOW = 12
 # binary powers T^(2^b), b < N_POW, of a mode's propagator kept for the jumps of tracking
 N_POW = 16
 
@@ -120,6 +125,12 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
     Sqv = np.zeros((n_types, nb))
     Svv = np.zeros((n_types, nb))
     behind = np.zeros(n_types, dtype=np.int64)
+    # undamped: each mode's sum of energies E = Svv + w2 Sqq is constant, and D + iX with
+    # D = Svv - w2 Sqq, X = 2 omega Sqv turns by twice the step's angle (module docstring)
+    E_sum = np.zeros(n_types)
+    Dm = np.zeros((n_types, nb))
+    Xm = np.zeros((n_types, nb))
+    R2 = np.zeros((2, n_types, nb))
     diss = 0.0
     # the propagators of the last step size (nearly every step has the nominal one), one
     # contiguous array per entry so that the update of the moments vectorises
@@ -128,6 +139,7 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
     cdt = np.zeros((n_types, nb))
     dt_T = -1.0
     damped = a0 > 0.0 or a1 > 0.0
+    joined = 0  # spans 0 .. joined - 1 have been added to the moments
     for r in range(1, nrow):
         dt = hist[r, H_T] - hist[r - 1, H_T]
         if dt > 0.0:
@@ -148,6 +160,10 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
                         C[6, t_, i] = T21 * T21
                         C[7, t_, i] = 2.0 * T21 * T22
                         C[8, t_, i] = T22 * T22
+                        # undamped: T is the rotation c + i sigma of v + i omega eta
+                        sig = T12 * np.sqrt(w2[t_, i])
+                        R2[0, t_, i] = T11 * T11 - sig * sig
+                        R2[1, t_, i] = 2.0 * T11 * sig
                 dt_T = dt
             for t_ in range(n_types):
                 if behind[t_] == 0:
@@ -158,22 +174,34 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
                         T12 = T[1, t_, i]
                         diss += cdt[t_, i] * (d1 * d1 * Sqq[t_, i] + 2.0 * d1 * T12 * Sqv[t_, i]
                                               + T12 * T12 * Svv[t_, i])
-                # unsigned indices: this loop vectorises (vsi.core.banded)
-                for i in range(U(nb)):
-                    qq, qv, vv = Sqq[t_, i], Sqv[t_, i], Svv[t_, i]
-                    Sqq[t_, i] = C[0, t_, i] * qq + C[1, t_, i] * qv + C[2, t_, i] * vv
-                    Sqv[t_, i] = C[3, t_, i] * qq + C[4, t_, i] * qv + C[5, t_, i] * vv
-                    Svv[t_, i] = C[6, t_, i] * qq + C[7, t_, i] * qv + C[8, t_, i] * vv
+                    for i in range(U(nb)):
+                        qq, qv, vv = Sqq[t_, i], Sqv[t_, i], Svv[t_, i]
+                        Sqq[t_, i] = C[0, t_, i] * qq + C[1, t_, i] * qv + C[2, t_, i] * vv
+                        Sqv[t_, i] = C[3, t_, i] * qq + C[4, t_, i] * qv + C[5, t_, i] * vv
+                        Svv[t_, i] = C[6, t_, i] * qq + C[7, t_, i] * qv + C[8, t_, i] * vv
+                else:
+                    for i in range(U(nb)):
+                        d, x = Dm[t_, i], Xm[t_, i]
+                        Dm[t_, i] = R2[0, t_, i] * d - R2[1, t_, i] * x
+                        Xm[t_, i] = R2[1, t_, i] * d + R2[0, t_, i] * x
             if 0 <= leave_row[0] < r:
                 _advance(eta, eta_v, 0, T, span_type[0], n_shows[span_type[0]])
-        for s in range(n_spans):
+        while joined < n_spans and 0 <= leave_row[joined] <= r:  # spans are left in order
+            s = joined
+            joined += 1
             if leave_row[s] == r and r < nrow - 1:
                 t_ = span_type[s]
                 behind[t_] += 1
                 for i in range(nb):
-                    Sqq[t_, i] += eta[s, i] * eta[s, i]
-                    Sqv[t_, i] += eta[s, i] * eta_v[s, i]
-                    Svv[t_, i] += eta_v[s, i] * eta_v[s, i]
+                    x, v = eta[s, i], eta_v[s, i]
+                    if damped:
+                        Sqq[t_, i] += x * x
+                        Sqv[t_, i] += x * v
+                        Svv[t_, i] += v * v
+                    else:
+                        E_sum[t_] += v * v + w2[t_, i] * x * x
+                        Dm[t_, i] += v * v - w2[t_, i] * x * x
+                        Xm[t_, i] += 2.0 * np.sqrt(w2[t_, i]) * x * v
         if 0 <= leave_row[0] < r:
             t0 = span_type[0]
             hist[r, H_MID] = _dot4(eta, P_mid, 0, n_shows[t0])
@@ -181,8 +209,13 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
         for t_ in range(n_types):
             if behind[t_] == 0:
                 continue
-            kb += _dot4(Svv, None, t_, nb)
-            ub += _dot4(Sqq, w2, t_, nb)
+            if damped:
+                kb += _dot4(Svv, None, t_, nb)
+                ub += _dot4(Sqq, w2, t_, nb)
+            else:
+                sD = _dot4(Dm, None, t_, nb)
+                kb += 0.5 * (E_sum[t_] + sD)
+                ub += 0.5 * (E_sum[t_] - sD)
         hist[r, H_KB] += 0.5 * kb - hist[r, H_KBF]
         hist[r, H_UB] += 0.5 * ub - hist[r, H_UBF]
         hist[r, H_DISS] += diss
@@ -222,6 +255,7 @@ def _track_span(x, v, r0, nrow, hist, run_end, w2, a0, a1, P, peak, n_modes, low
             for m in range(n_low):
                 rate[m] = max(rate[m], _step_norm(dt, lw2[m], a0 + a1 * lw2[m]))
         r = run_end[r] + 1
+    rho = rate.copy()
     for m in range(n_low):
         i = low_modes[m]
         rate[m] *= np.sqrt(x[i] * x[i] + v[i] * v[i] / w2[i])  # times the amplitude
@@ -232,12 +266,17 @@ def _track_span(x, v, r0, nrow, hist, run_end, w2, a0, a1, P, peak, n_modes, low
             pts[n_act] = j
             n_act += 1
     lP = np.zeros((n_pts, n_low))
-    R = np.zeros(n_pts)
+    R = np.zeros(n_pts)  # bound of the low-mode sum's change in one step
+    R2 = np.zeros(n_pts)  # bound of its second difference
     for a in range(n_act):
         j = pts[a]
         for m in range(n_low):
             lP[a, m] = P[j, low_modes[m]]
             R[a] += abs(lP[a, m]) * rate[m]
+            R2[a] += abs(lP[a, m]) * rate[m] * rho[m]
+    dlx = np.zeros(n_low)  # the low modes' change over the next step
+    nT = np.zeros((n_low, 4))  # their propagators at the step nT_dt
+    nT_dt = -1.0
     r_low = r_full = r0
     # binary powers of the propagators at the step of the last run jumped (_advance_rows)
     low_dt = np.zeros(1)
@@ -248,16 +287,38 @@ def _track_span(x, v, r0, nrow, hist, run_end, w2, a0, a1, P, peak, n_modes, low
     while r < nrow and n_act > 0:
         _advance_rows(lx, lv, lw2, n_low, a0, a1, hist, run_end, r_low, r, low_dt, low_pow)
         r_low = r
+        # the steps of the run after row r have one size: over them the sum's second
+        # differences are bounded too, and its first difference is known
+        run = 0
+        if r + 1 < nrow:
+            dt = hist[r + 1, H_T] - hist[r, H_T]
+            if dt > 0.0:
+                run = run_end[r + 1] - r
+                if dt != nT_dt:
+                    for m in range(n_low):
+                        nT[m, 0], nT[m, 1], nT[m, 2], nT[m, 3] = _propagator(
+                            dt, lw2[m], a0 + a1 * lw2[m])
+                    nT_dt = dt
+                for m in range(n_low):
+                    dlx[m] = (nT[m, 0] - 1.0) * lx[m] + nT[m, 1] * lv[m]
         skip = nrow  # rows after r that no point can use
         a = 0
         while a < n_act:
             u = 0.0
+            du = 0.0
             for m in range(n_low):
                 u += lP[a, m] * lx[m]
+                du += lP[a, m] * dlx[m]
             gap = u - B_rest[pts[a]] - low
             if gap >= 0.0:
-                if R[a] > 0.0:
-                    skip = min(skip, int(gap / R[a]))
+                # k more rows are safe while gap - k R >= 0 (any steps), or, within the
+                # run, while gap + k du - R2 k (k - 1) / 2 >= 0
+                k = gap / R[a] if R[a] > 0.0 else 1.0 * nrow
+                if run > 0 and R2[a] > 0.0:
+                    b = du + 0.5 * R2[a]
+                    kq = (b + np.sqrt(b * b + 2.0 * R2[a] * gap)) / R2[a]
+                    k = max(k, min(kq, 1.0 * run))
+                skip = min(skip, int(min(k, 1.0 * nrow)))
                 a += 1
                 continue
             # the other modes could bring this point below the minimum: sum them all
@@ -278,6 +339,7 @@ def _track_span(x, v, r0, nrow, hist, run_end, w2, a0, a1, P, peak, n_modes, low
                     if B_full[pts[b]] > -low:
                         pts[n_keep] = pts[b]
                         R[n_keep] = R[b]
+                        R2[n_keep] = R2[b]
                         for m in range(n_low):
                             lP[n_keep, m] = lP[b, m]
                         n_keep += 1
