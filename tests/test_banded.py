@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from vsi.core.banded import (band_cholesky, band_matvec, band_pair_matvec, band_quadratic,
-                             band_solve, bordered_solve)
+                             band_solve, band_solve_split, bordered_solve)
 
 # (half-bandwidth p, number of columns n, block lo, block hi)
 CASES = [(5, 82, 0, 82), (5, 120, 37, 119), (5, 40, 3, 9), (5, 40, 10, 15), (5, 12, 0, 1),
@@ -99,3 +99,30 @@ def test_bordered_solve_matches_dense(p, n, lo, hi):
     sol = np.linalg.solve(full, np.concatenate(([b1], b2[sl])))
     assert y == pytest.approx(sol[0], rel=1e-10, abs=1e-12)
     np.testing.assert_allclose(z[sl], sol[1:], rtol=1e-10, atol=1e-12)
+
+
+@pytest.mark.parametrize("p, n, lo, mid, hi", [
+    (5, 82, 0, 49, 82), (5, 82, 0, 33, 82), (5, 120, 10, 60, 110), (5, 30, 0, 12, 18),
+    (5, 30, 2, 6, 20), (5, 30, 2, 16, 21), (3, 40, 0, 20, 40)])
+def test_split_solve_is_the_solve_of_two_uncoupled_blocks(p, n, lo, mid, hi):
+    """Two blocks with no entries between them: the side-by-side sweeps give the same bits
+    as one sweep over both (and hence the dense solution), fallbacks included."""
+    rng = np.random.default_rng(n + mid)
+    band, _ = random_band(rng, p, n)
+    for d in range(1, p + 1):
+        for j in range(max(0, mid - d), mid):
+            band[d, j] = 0.0  # no coupling across mid
+    L = np.empty_like(band)
+    assert band_cholesky(band, L, lo, hi)
+    b = rng.normal(size=n)
+    x1, x2 = np.full(n, 5.0), np.full(n, 5.0)
+    band_solve(L, b, x1, lo, hi)
+    band_solve_split(L, b, x2, lo, mid, hi)
+    np.testing.assert_array_equal(x2, x1)
+    A = np.zeros((n, n))
+    for d in range(p + 1):
+        idx = np.arange(n - d)
+        A[idx + d, idx] = band[d, :n - d]
+        A[idx, idx + d] = band[d, :n - d]
+    np.testing.assert_allclose(x2[lo:hi], np.linalg.solve(A[lo:hi, lo:hi], b[lo:hi]),
+                               rtol=1e-12, atol=1e-14)

@@ -119,9 +119,11 @@ def simulate(guideway: Guideway, vehicle: Vehicle, entry_speed: float,
     chain = guideway.layout == "simply_supported" and guideway.n_spans > 1
     modal = chain and opts.free_spans == "modal"
     span_dofs = mesh.span_dofs if modal else np.tile([0, mesh.n_dofs], (guideway.n_spans, 1))
+    # a chain stepped whole interleaves its spans' families: no split of the block there
+    span_split = mesh.span_split if modal or not chain else np.full(guideway.n_spans, -1)
     (hist, info, span_speed, span_energy, span_min_u2, span_impact, leave_row, q,
      vq) = core.integrate(
-        mesh.span_start, mesh.span_end, mesh.h, mesh.el_dofs, n_el, span_dofs,
+        mesh.span_start, mesh.span_end, mesh.h, mesh.el_dofs, n_el, span_dofs, span_split,
         _contact_table(guideway, n_el), H_el, e_mid, H_mid,
         mesh.M_band, mesh.K_band, a0, a1, veh, opt, capacity)
 

@@ -171,6 +171,90 @@ def _solve_p5(L, b, x, lo, hi):
 
 
 @jit
+def band_solve_split(L, b, x, lo, mid, hi):
+    """:func:`band_solve` on a block ``[lo, hi)`` made of two blocks ``[lo, mid)`` and
+    ``[mid, hi)`` with no entries between them (the bending and the axial DOFs of a span,
+    :mod:`vsi.fem.assembly`), as the same bits.
+
+    The two sweeps of each are chains of dependent rows; run side by side in one loop they
+    overlap (0.44 -> 0.30 us on the paper's span). Falls back to :func:`band_solve` on the
+    whole block when either part is five rows or fewer or the half-bandwidth is not 5.
+    """
+    if L.shape[0] != 6 or mid - lo <= 5 or hi - mid <= 5:
+        band_solve(L, b, x, lo, hi)
+        return
+    one, two, three, four, five = U(1), U(2), U(3), U(4), U(5)
+    ulo, umid, uhi = U(lo), U(mid), U(hi)
+    na, nc = umid - ulo, uhi - umid
+    n_both = min(na, nc)
+    for start in (ulo, umid):  # the first five rows of each part, as in _solve_p5
+        for k in range(five):
+            i = start + U(k)
+            s = b[i]
+            for m in range(k):
+                d = U(k - m)
+                s -= L[d, i - d] * x[i - d]
+            x[i] = s * L[0, i]
+    a1, a2, a3, a4, a5 = x[ulo + four], x[ulo + three], x[ulo + two], x[ulo + one], x[ulo]
+    c1, c2, c3, c4, c5 = (x[umid + four], x[umid + three], x[umid + two], x[umid + one],
+                          x[umid])
+    for k in range(five, n_both):
+        i = ulo + k
+        j = umid + k
+        sa = (b[i] - L[5, i - five] * a5 - L[4, i - four] * a4 - L[3, i - three] * a3
+              - L[2, i - two] * a2)
+        sc = (b[j] - L[5, j - five] * c5 - L[4, j - four] * c4 - L[3, j - three] * c3
+              - L[2, j - two] * c2)
+        xa = (sa - L[1, i - one] * a1) * L[0, i]
+        xc = (sc - L[1, j - one] * c1) * L[0, j]
+        x[i] = xa
+        x[j] = xc
+        a5, a4, a3, a2, a1 = a4, a3, a2, a1, xa
+        c5, c4, c3, c2, c1 = c4, c3, c2, c1, xc
+    # the rest of the longer part
+    start = ulo if na > nc else umid
+    if nc > na:
+        a1, a2, a3, a4, a5 = c1, c2, c3, c4, c5
+    for k in range(n_both, max(na, nc)):
+        i = start + k
+        s = (b[i] - L[5, i - five] * a5 - L[4, i - four] * a4 - L[3, i - three] * a3
+             - L[2, i - two] * a2)
+        xa = (s - L[1, i - one] * a1) * L[0, i]
+        x[i] = xa
+        a5, a4, a3, a2, a1 = a4, a3, a2, a1, xa
+    for end in (umid, uhi):  # backward: the last five rows of each part
+        for k in range(five):
+            i = end - one - U(k)
+            s = x[i]
+            for m in range(k):
+                d = U(k - m)
+                s -= L[d, i] * x[i + d]
+            x[i] = s * L[0, i]
+    a1, a2, a3, a4, a5 = x[umid - five], x[umid - four], x[umid - three], x[umid - two], x[umid - one]
+    c1, c2, c3, c4, c5 = x[uhi - five], x[uhi - four], x[uhi - three], x[uhi - two], x[uhi - one]
+    for k in range(five, n_both):
+        i = umid - one - k
+        j = uhi - one - k
+        sa = x[i] - L[5, i] * a5 - L[4, i] * a4 - L[3, i] * a3 - L[2, i] * a2
+        sc = x[j] - L[5, j] * c5 - L[4, j] * c4 - L[3, j] * c3 - L[2, j] * c2
+        xa = (sa - L[1, i] * a1) * L[0, i]
+        xc = (sc - L[1, j] * c1) * L[0, j]
+        x[i] = xa
+        x[j] = xc
+        a5, a4, a3, a2, a1 = a4, a3, a2, a1, xa
+        c5, c4, c3, c2, c1 = c4, c3, c2, c1, xc
+    end = umid if na > nc else uhi
+    if nc > na:
+        a1, a2, a3, a4, a5 = c1, c2, c3, c4, c5
+    for k in range(n_both, max(na, nc)):
+        i = end - one - k
+        s = x[i] - L[5, i] * a5 - L[4, i] * a4 - L[3, i] * a3 - L[2, i] * a2
+        xa = (s - L[1, i] * a1) * L[0, i]
+        x[i] = xa
+        a5, a4, a3, a2, a1 = a4, a3, a2, a1, xa
+
+
+@jit
 def bordered_solve(L, lo, hi, use_u, U1, U2, V1, V2, Z1, Z2, f, e, a, b1, b2, z, wf,
                    has_border):
     """Solve ``[[a, e^T], [f, B]] [y; z] = [b1; b2]`` with ``B = A + U1 V1^T + U2 V2^T`` on

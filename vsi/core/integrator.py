@@ -36,7 +36,7 @@ energy enters the ledger as that constant (columns ``H_KBF``, ``H_UBF``) until
 import numpy as np
 
 from ._jit import jit
-from .banded import U, band_cholesky, band_pair_matvec, band_quadratic, band_solve
+from .banded import U, band_cholesky, band_pair_matvec, band_quadratic, band_solve_split
 from .kinematics import combine, contact_position, fields, jacobian, point_basis
 from .step import (N_WORK, W_DFD, W_GL, W_J1, W_J2, W_QD, W_VQD, inverse_columns,
                    neighbourhood, newton_step, project_velocities)
@@ -63,7 +63,7 @@ MAX_LOCAL_ELEMENTS = 8
 
 
 @jit
-def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_mid,
+def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, table, Hmid, e_mid,
               H_mid, M_band, K_band, a0, a1, veh, opt, hist_capacity):
     """Run one crossing.
 
@@ -100,6 +100,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
     Y, vY, t = 0.0, v0, 0.0
     s = 0
     lo, hi = span_dofs[0, 0], span_dofs[0, 1]
+    mid = span_split[0]  # bending DOFs [lo, mid), axial [mid, hi) (or -1: not split)
     el_lo, el_hi = _block_elements(span_dofs, 0, n, n_el, el_dofs.shape[0])
     q2 = q.reshape((1, n))  # the same memory, as the row a kinematics routine reads
     V = np.zeros((2, 6, 10))  # shape functions at the start / end of the step
@@ -190,7 +191,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
             c_v = 2.0 / dt
             for i in range(U(lo), U(hi)):
                 dfree[i] = c_v * Mv[i] - Kq[i]
-            band_solve(LA, dfree, dfree, lo, hi)
+            band_solve_split(LA, dfree, dfree, lo, mid, hi)
             last = (s + 1) * n_el - 1
             reach = int(1.5 * max(speed, 0.0) * dt / h[s]) + 2
             n_loc = min(reach, n_loc_max, last - e0 + 1)
@@ -205,8 +206,8 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
                 Wt, W_old = W_old, Wt
                 nD_old = nD
                 nD = neighbourhood(e0, n_loc, el_dofs, Dg, el_loc)
-                inverse_columns(LA, lo, hi, Dg, nD, Dg_old, nD_old, W_ok, W_old, Wt, WDD,
-                                unit)
+                inverse_columns(LA, lo, mid, hi, Dg, nD, Dg_old, nD_old, W_ok, W_old, Wt,
+                                WDD, unit)
                 D_lo, D_n, W_ok = e0, n_loc, True
             for a in range(nD):
                 i = Dg[a]
@@ -348,6 +349,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, table, Hmid, e_
                 KBF += KB
                 UBF += UB
                 lo, hi = span_dofs[s_new, 0], span_dofs[s_new, 1]
+                mid = span_split[s_new]
                 el_lo, el_hi = _block_elements(span_dofs, s_new, n, n_el, el_dofs.shape[0])
                 band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
             e0 = point_basis(Y, s_new, span_start, h, n_el, n_spans, table, V, 0)

@@ -18,7 +18,7 @@ Sec. 3).
 import numpy as np
 
 from ._jit import jit
-from .banded import U, band_matvec, band_solve, bordered_solve
+from .banded import U, band_matvec, band_solve_split, bordered_solve
 from .kinematics import combine, contact_position, discrete_derivative, fields, jacobian, point_basis
 
 
@@ -48,8 +48,9 @@ def neighbourhood(e_lo, n_loc, el_dofs, Dg, el_loc):
 
 
 @jit
-def inverse_columns(LA, lo, hi, Dg, nD, Dg_old, nD_old, reuse, W_old, Wt, WDD, unit):
-    """Rows ``Wt[a] = A^{-1} e_{Dg[a]}`` on the block ``[lo, hi)`` and ``WDD = Wt[:, Dg]``.
+def inverse_columns(LA, lo, mid, hi, Dg, nD, Dg_old, nD_old, reuse, W_old, Wt, WDD, unit):
+    """Rows ``Wt[a] = A^{-1} e_{Dg[a]}`` on the block ``[lo, hi)`` (split at ``mid``,
+    :func:`vsi.core.banded.band_solve_split`) and ``WDD = Wt[:, Dg]``.
 
     With ``reuse`` (same ``A``), rows of DOFs already in ``Dg_old`` are copied from ``W_old``
     instead of solved again (the contact moving on by one element keeps two thirds of them).
@@ -66,7 +67,7 @@ def inverse_columns(LA, lo, hi, Dg, nD, Dg_old, nD_old, reuse, W_old, Wt, WDD, u
         else:
             unit[lo:hi] = 0.0
             unit[Dg[a]] = 1.0
-            band_solve(LA, unit, unit, lo, hi)
+            band_solve_split(LA, unit, unit, lo, mid, hi)
             Wt[a, lo:hi] = unit[lo:hi]
     for a in range(nD):
         for b in range(nD):

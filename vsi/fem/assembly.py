@@ -49,6 +49,9 @@ class Mesh:
     span_dofs : ndarray of int64, shape (n_spans, 2)
         ``[first, end)`` of the contiguous DOF block of each span of a chain; ``[0, n_dofs)``
         for every span of a continuous guideway (its spans share DOFs).
+    span_split : ndarray of int64, shape (n_spans,)
+        First axial DOF of each block of ``span_dofs``: the block's bending and axial DOFs
+        are two uncoupled blocks (``vsi.core.banded.band_solve_split``).
     """
 
     guideway: Guideway
@@ -61,6 +64,7 @@ class Mesh:
     M_band: np.ndarray
     K_band: np.ndarray
     span_dofs: np.ndarray
+    span_split: np.ndarray
 
     @property
     def bandwidth(self) -> int:
@@ -138,14 +142,18 @@ def assemble(guideway: Guideway, elements_per_span: int) -> Mesh:
             _scatter(M_band, Me, el_dofs[s * n_el + j])
             _scatter(K_band, Ke, el_dofs[s * n_el + j])
     span_dofs = np.empty((n_spans, 2), dtype=np.int64)
+    span_split = np.empty(n_spans, dtype=np.int64)
     for s in range(n_spans):
         if guideway.layout == "continuous":
             span_dofs[s] = 0, n_dofs
+            axial = node_dof[:, :, 3:]
         else:
             used = node_dof[s][node_dof[s] >= 0]
             span_dofs[s] = used.min(), used.max() + 1
+            axial = node_dof[s, :, 3:]
+        span_split[s] = axial[axial >= 0].min()
     return Mesh(guideway, n_el, n_dofs, span_start, span_end, h, el_dofs, M_band, K_band,
-                span_dofs)
+                span_dofs, span_split)
 
 
 def _spread(dofs: np.ndarray) -> int:
