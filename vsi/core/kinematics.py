@@ -23,10 +23,10 @@ into vectors.
 
 import numpy as np
 
-from ._jit import jit
+from ._jit import jit, jit_inline
 
 
-@jit
+@jit_inline
 def locate(Y, s, span_start, h, n_el, n_spans):
     """Element index and local coordinate ``xi`` of ``Y`` on span ``s`` (``-1`` off the spans).
 
@@ -72,7 +72,7 @@ def point_basis(Y, s, span_start, h, n_el, n_spans, table, V, iv):
     return e
 
 
-@jit
+@jit_inline
 def fields(V, iv, e, dofs, X, r, Fs, jf):
     """``Fs[jf, f] = a_f . X[r]``: the fields at the point of ``V[iv]`` on element ``e``
     (``dofs[e, k]``: index into ``X[r]`` of local DOF ``k``, ``-1`` where fixed)."""
@@ -99,7 +99,7 @@ def fields(V, iv, e, dofs, X, r, Fs, jf):
     Fs[jf, 5] = w2
 
 
-@jit
+@jit_inline
 def combine(out, ro, V, iv, e, dofs, c0, c1, c4, d3, d4):
     """``out[ro] += c0 a_0 + c1 a_1 + c4 a_4`` and ``out[ro + 1] += d3 a_3 + d4 a_4``: the
     two rows of a Jacobian-like pair (``dphi1/dq``, ``dphi2/dq``) from field coefficients."""
@@ -116,7 +116,7 @@ def combine(out, ro, V, iv, e, dofs, c0, c1, c4, d3, d4):
             out[ro + 1, i] += d3 * V[iv, 3, k] + d4 * V[iv, 4, k]
 
 
-@jit
+@jit_inline
 def contact_position(Fs, j, alpha, beta, Rbar, so):
     """``(g1, g2)`` from the field values ``Fs[j]``."""
     g1 = alpha * Fs[j, 0] + beta * Fs[j, 4] + so * Rbar * Fs[j, 1] * Fs[j, 4]
@@ -124,7 +124,7 @@ def contact_position(Fs, j, alpha, beta, Rbar, so):
     return g1, g2
 
 
-@jit
+@jit_inline
 def jacobian(Fs, j, alpha, beta, Rbar, so):
     """Exact Jacobian at the state of ``Fs[j]``: ``(J1Y, J2Y, c0, c1, c4, d3, d4)`` with
     ``dphi1/dq = c0 a_0 + c1 a_1 + c4 a_4`` and ``dphi2/dq = d3 a_3 + d4 a_4``."""
@@ -135,7 +135,7 @@ def jacobian(Fs, j, alpha, beta, Rbar, so):
             -so * Rbar * u2S)
 
 
-@jit
+@jit_inline
 def discrete_derivative(Y0, Y1, Fs, alpha, beta, Rbar, so, dY_small):
     """Discrete derivative ``G`` of ``phi`` between states 0 and 1 (module docstring).
 

@@ -17,7 +17,7 @@ Sec. 3).
 
 import numpy as np
 
-from ._jit import jit
+from ._jit import jit, jit_inline
 from .banded import U, band_matvec, band_solve_split, bordered_solve
 from .kinematics import combine, contact_position, discrete_derivative, fields, jacobian, point_basis
 
@@ -213,7 +213,7 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, 
     return conv, it, e1, dY, lam1, lam2, G1Y, G2Y
 
 
-@jit
+@jit_inline
 def _dot(wk, r1, r2, n):
     s = 0.0
     for i in range(U(n)):
@@ -221,7 +221,7 @@ def _dot(wk, r1, r2, n):
     return s
 
 
-@jit
+@jit_inline
 def _woodbury(wk, r, G0, G1, G2, G3, Gdet, n):
     # row r <- (I + Z1 J1^T + Z2 J2^T)^{-1} row r, with G = I + V^T Z (2 x 2, determinant Gdet)
     r1 = _dot(wk, W_J1, r, n)
