@@ -1,8 +1,9 @@
 """The history columns and the summary of a run, from the arrays of the time loop.
 
-Everything here is NumPy on the kernel's history array (one row per step); the pandas
-``DataFrame`` of :attr:`vsi.SimulationResult.history` is built from these columns only when
-it is first used, because for a short run building it costs as much as the run.
+Everything here is NumPy on the kernel's history array (one row per step). The summary is
+computed from that array directly; the columns, and the pandas ``DataFrame`` of
+:attr:`vsi.SimulationResult.history` built from them, only when the history is first used,
+because for a short run building them costs a good part of the run.
 """
 
 from __future__ import annotations
@@ -39,20 +40,24 @@ def acceleration(t: np.ndarray, v_mid: np.ndarray) -> np.ndarray:
     return a
 
 
-def history_columns(h: np.ndarray, E0: float) -> tuple[dict[str, np.ndarray], float]:
-    """The history's columns (name -> array, in order) from the kernel's rows ``h``, and
-    the energy scale the residual is relative to.
-
-    ``E0`` is the vehicle's entry kinetic energy. ``energy_residual`` is the ledger's
-    imbalance relative to the energy scale: the larger of ``E0`` and the largest magnitude of
-    the work done by the applied forces and by the drive.
-    """
+def energy_residual(h: np.ndarray, E0: float) -> tuple[np.ndarray, float]:
+    """The ledger's imbalance at every row of the kernel's rows ``h``, relative to the energy
+    scale, and that scale: the larger of ``E0`` (the vehicle's entry kinetic energy) and the
+    largest magnitude of the work done by the applied forces and by the drive."""
     c = core
-    kin_v, kin_b, strain = h[:, c.H_KV], h[:, c.H_KB], h[:, c.H_UB]
-    balance = (kin_v + kin_b + strain - h[:, c.H_WEXT] + h[:, c.H_JUMP] - h[:, c.H_WDRV]
-               - h[:, c.H_WIMP] + h[:, c.H_DISS] + h[:, c.H_IMPACT] - E0)
+    balance = (h[:, c.H_KV] + h[:, c.H_KB] + h[:, c.H_UB] - h[:, c.H_WEXT] + h[:, c.H_JUMP]
+               - h[:, c.H_WDRV] - h[:, c.H_WIMP] + h[:, c.H_DISS] + h[:, c.H_IMPACT] - E0)
     scale = max(E0, _nan_reduce(np.max, np.abs(h[:, c.H_WEXT])),
                 _nan_reduce(np.max, np.abs(h[:, c.H_WDRV])), 1e-300)
+    return balance / scale, scale
+
+
+def history_columns(h: np.ndarray, E0: float) -> dict[str, np.ndarray]:
+    """The history's columns (name -> array, in order) from the kernel's rows ``h``; ``E0``
+    is the vehicle's entry kinetic energy (:func:`energy_residual`)."""
+    c = core
+    kin_v, kin_b, strain = h[:, c.H_KV], h[:, c.H_KB], h[:, c.H_UB]
+    residual, _ = energy_residual(h, E0)
     return {
         "t": h[:, c.H_T], "Y": h[:, c.H_Y], "Ydot": h[:, c.H_YDOT],
         "Yddot": acceleration(h[:, c.H_T], h[:, c.H_VMID]),
@@ -66,25 +71,28 @@ def history_columns(h: np.ndarray, E0: float) -> tuple[dict[str, np.ndarray], fl
         "drive_force": node_values(h[:, c.H_P]), "drive_work": h[:, c.H_WDRV],
         "drive_impulse_work": h[:, c.H_WIMP], "dissipated_energy": h[:, c.H_DISS],
         "impact_energy_loss": h[:, c.H_IMPACT], "jump_work": h[:, c.H_JUMP],
-        "energy_residual": balance / scale, "numerical_dissipation": h[:, c.H_NUMDISS],
+        "energy_residual": residual, "numerical_dissipation": h[:, c.H_NUMDISS],
         "constraint_drift": h[:, c.H_DRIFT],
         "newton_iterations": h[:, c.H_ITER].astype(np.int64),
-    }, scale
+    }
 
 
-def run_summary(status, info, col, scale, span_speed, vehicle, v0, static_max, f1, guideway,
-                dt, n_el) -> dict:
-    """The summary dict of a run (keys and units in ``vsi.UNITS``)."""
+def run_summary(status, info, h, span_speed, vehicle, v0, static_max, f1, guideway, dt,
+                n_el) -> dict:
+    """The summary dict of a run (keys and units in ``vsi.UNITS``) from the kernel's rows
+    ``h``: the values the history's columns (:func:`history_columns`) would give."""
     c = core
     exited = status == "exited"
-    n_on = len(col["t"]) - 1 if exited else len(col["t"])  # an exit's last row is departed
+    n_on = len(h) - 1 if exited else len(h)  # an exit's last row is departed
     exit_speed = float(info[c.I_EXIT_SPEED]) if exited else math.nan
     e_struct = float(info[c.I_E_STRUCT]) if exited else math.nan
     ke0 = vehicle.entry_kinetic_energy(v0)
     max_defl = -float(info[c.I_MIN_U2])
-    ratio = col["contact_force_y"] / vehicle.force_y if vehicle.force_y != 0.0 else None
+    residual, scale = energy_residual(h, ke0)
+    ratio = node_values(h[:, c.H_FC2]) / vehicle.force_y if vehicle.force_y != 0.0 else None
     ratio_ok = ratio is not None and bool(np.isfinite(ratio).any())
-    speed_on = col["Ydot"][:n_on]
+    speed_on = h[:n_on, c.H_YDOT]
+    last = h[-1]
     return {
         "status": status,
         "entry_speed": v0,
@@ -98,15 +106,15 @@ def run_summary(status, info, col, scale, span_speed, vehicle, v0, static_max, f
         "energy_to_structure": e_struct,
         "entry_kinetic_energy": ke0,
         "energy_fraction": e_struct / ke0 if ke0 > 0 else math.nan,
-        "impact_energy_loss": float(col["impact_energy_loss"][-1]),
-        "jump_work": float(col["jump_work"][-1]),
-        "drive_work": float(col["drive_work"][-1]),
-        "drive_impulse_work": float(col["drive_impulse_work"][-1]),
-        "dissipated_energy": float(col["dissipated_energy"][-1]),
-        "energy_residual": _nan_reduce(np.nanmax, np.abs(col["energy_residual"])),
+        "impact_energy_loss": float(last[c.H_IMPACT]),
+        "jump_work": float(last[c.H_JUMP]),
+        "drive_work": float(last[c.H_WDRV]),
+        "drive_impulse_work": float(last[c.H_WIMP]),
+        "dissipated_energy": float(last[c.H_DISS]),
+        "energy_residual": _nan_reduce(np.nanmax, np.abs(residual)),
         "energy_scale": scale,
-        "constraint_drift": _nan_reduce(np.nanmax, col["constraint_drift"]),
-        "numerical_dissipation": float(col["numerical_dissipation"][-1]),
+        "constraint_drift": _nan_reduce(np.nanmax, h[:, c.H_DRIFT]),
+        "numerical_dissipation": float(last[c.H_NUMDISS]),
         "max_deflection": max_defl,
         "static_max_deflection": static_max,
         "daf": max_defl / static_max if static_max > 0 else math.nan,
@@ -116,7 +124,7 @@ def run_summary(status, info, col, scale, span_speed, vehicle, v0, static_max, f
         "min_contact_force_ratio": float(np.nanmin(ratio)) if ratio_ok else math.nan,
         "contact_lost": bool(info[c.I_LOST] > 0.5),
         "contact_lost_at": float(info[c.I_LOST_AT]) if info[c.I_LOST] > 0.5 else None,
-        "n_steps": int((col["newton_iterations"] > 0).sum()),
+        "n_steps": int((h[:, c.H_ITER] > 0).sum()),
         "dt": dt,
         "elements_per_span": n_el,
     }

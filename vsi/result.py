@@ -3,6 +3,7 @@ a summary and the time history."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -51,7 +52,8 @@ class SimulationResult:
         Scalar results (see ``vsi.UNITS`` for units); NaN where a run did not get there.
     history : pandas.DataFrame
         One row per step (two rows, before and after, at each change of span). Built on
-        first access (for a short run that costs about as much as the run itself).
+        first access, from the kernel's rows (for a short run that costs about as much as
+        the run itself).
     spans : pandas.DataFrame
         One row per span: ``span`` (from 1), ``speed_at_span_end`` (before the change of
         span), ``cumulative_velocity_drop_pct``, ``energy_to_structure_cumulative`` (beam
@@ -60,7 +62,7 @@ class SimulationResult:
     """
 
     def __init__(self, status: str, message: str, summary: dict,
-                 history: dict[str, np.ndarray] | pd.DataFrame,
+                 history: dict[str, np.ndarray] | Callable[[], dict] | pd.DataFrame,
                  spans: dict[str, np.ndarray] | pd.DataFrame):
         self.status = status
         self.message = message
@@ -70,6 +72,8 @@ class SimulationResult:
 
     @property
     def history(self) -> pd.DataFrame:
+        if callable(self._history):
+            self._history = self._history()  # the columns, from the kernel's rows
         if isinstance(self._history, dict):
             import pandas as pd  # deferred: a run that never looks at it does not pay
             self._history = pd.DataFrame(self._history)

@@ -139,8 +139,8 @@ def simulate(guideway: Guideway, vehicle: Vehicle, entry_speed: float,
         if int(info[core.I_STATUS]) == core.EXITED:
             info[core.I_E_STRUCT] = hist[nrow - 1, core.H_KB] + hist[nrow - 1, core.H_UB]
     status = STATUS_NAMES.get(int(info[core.I_STATUS]), "diverged")
-    columns, scale = history_columns(hist[:nrow], vehicle.entry_kinetic_energy(v0))
-    summary = run_summary(status, info, columns, scale, span_speed, vehicle, v0,
+    rows, E0 = hist[:nrow], vehicle.entry_kinetic_energy(v0)
+    summary = run_summary(status, info, rows, span_speed, vehicle, v0,
                           _static_max(guideway, vehicle.force_y, n_el), f1, guideway, dt,
                           n_el)
     spans = {
@@ -152,7 +152,7 @@ def simulate(guideway: Guideway, vehicle: Vehicle, entry_speed: float,
         "impact_energy_loss": span_impact,
     }
     return SimulationResult(status, _message(status, info, t_max, max_steps), summary,
-                            columns, spans)
+                            functools.partial(history_columns, rows, E0), spans)
 
 
 def _vehicle_vector(vehicle: Vehicle, opts: SolverOptions) -> np.ndarray:
