@@ -47,8 +47,8 @@ def energy_residual(h: np.ndarray, E0: float) -> tuple[np.ndarray, float]:
     c = core
     balance = (h[:, c.H_KV] + h[:, c.H_KB] + h[:, c.H_UB] - h[:, c.H_WEXT] + h[:, c.H_JUMP]
                - h[:, c.H_WDRV] - h[:, c.H_WIMP] + h[:, c.H_DISS] + h[:, c.H_IMPACT] - E0)
-    scale = max(E0, _nan_reduce(np.max, np.abs(h[:, c.H_WEXT])),
-                _nan_reduce(np.max, np.abs(h[:, c.H_WDRV])), 1e-300)
+    scale = max(E0, _nan_max(np.abs(h[:, c.H_WEXT])),
+                _nan_max(np.abs(h[:, c.H_WDRV])), 1e-300)
     return balance / scale, scale
 
 
@@ -99,8 +99,8 @@ def run_summary(status, info, h, span_speed, vehicle, v0, static_max, f1, guidew
         "exit_speed": exit_speed,
         "velocity_ratio_exit": exit_speed / v0,
         "velocity_drop_pct": 100.0 * (1.0 - exit_speed / v0),
-        "min_speed": _nan_reduce(np.nanmin, speed_on),
-        "max_speed": _nan_reduce(np.nanmax, speed_on),
+        "min_speed": _nan_min(speed_on),
+        "max_speed": _nan_max(speed_on),
         "traverse_time": float(info[c.I_T]) if exited else math.nan,
         "span_exit_speeds": [float(x) for x in span_speed],
         "energy_to_structure": e_struct,
@@ -111,17 +111,17 @@ def run_summary(status, info, h, span_speed, vehicle, v0, static_max, f1, guidew
         "drive_work": float(last[c.H_WDRV]),
         "drive_impulse_work": float(last[c.H_WIMP]),
         "dissipated_energy": float(last[c.H_DISS]),
-        "energy_residual": _nan_reduce(np.nanmax, np.abs(residual)),
+        "energy_residual": _nan_max(np.abs(residual)),
         "energy_scale": scale,
-        "constraint_drift": _nan_reduce(np.nanmax, h[:, c.H_DRIFT]),
+        "constraint_drift": _nan_max(h[:, c.H_DRIFT]),
         "numerical_dissipation": float(last[c.H_NUMDISS]),
         "max_deflection": max_defl,
         "static_max_deflection": static_max,
         "daf": max_defl / static_max if static_max > 0 else math.nan,
         "f1_hz": f1,
         "speed_parameter": v0 / (2.0 * f1 * guideway.spans[0]),
-        "max_contact_force_ratio": float(np.nanmax(ratio)) if ratio_ok else math.nan,
-        "min_contact_force_ratio": float(np.nanmin(ratio)) if ratio_ok else math.nan,
+        "max_contact_force_ratio": _nan_max(ratio) if ratio_ok else math.nan,
+        "min_contact_force_ratio": _nan_min(ratio) if ratio_ok else math.nan,
         "contact_lost": bool(info[c.I_LOST] > 0.5),
         "contact_lost_at": float(info[c.I_LOST_AT]) if info[c.I_LOST] > 0.5 else None,
         "n_steps": int((h[:, c.H_ITER] > 0).sum()),
@@ -130,7 +130,12 @@ def run_summary(status, info, h, span_speed, vehicle, v0, static_max, f1, guidew
     }
 
 
-def _nan_reduce(fn, x: np.ndarray) -> float:
-    # pandas' skip-NaN reductions: NaN only where every value is NaN
-    finite = ~np.isnan(x)
-    return float(fn(x[finite])) if finite.any() else math.nan
+def _nan_max(x: np.ndarray) -> float:
+    """pandas' skip-NaN maximum: NaN only where every value is NaN (``fmax`` ignores NaN,
+    in one pass without copies)."""
+    return float(np.fmax.reduce(x)) if len(x) else math.nan
+
+
+def _nan_min(x: np.ndarray) -> float:
+    """pandas' skip-NaN minimum (see :func:`_nan_max`)."""
+    return float(np.fmin.reduce(x)) if len(x) else math.nan

@@ -16,7 +16,7 @@ unsigned: numba promotes a mix of ``uint64`` and ``int64`` to ``float64``.
 
 import numpy as np
 
-from ._jit import jit
+from ._jit import jit, jit_inline
 
 U = np.uint64
 
@@ -99,7 +99,7 @@ def band_cholesky(band, L, lo, hi):
     return True
 
 
-@jit
+@jit_inline
 def band_solve(L, b, x, lo, hi):
     """Solve ``L L^T x = b`` on the block with the factor of :func:`band_cholesky`; ``x``
     may alias ``b``.
@@ -130,7 +130,7 @@ def band_solve(L, b, x, lo, hi):
         x[i] = s * L[0, i]
 
 
-@jit
+@jit_inline
 def _solve_p5(L, b, x, lo, hi):
     # band_solve at half-bandwidth 5, hi - lo > 5 (unsigned lo, hi); x1 .. x5 hold the
     # entries solved one to five rows before. Every row subtracts its terms in one order,

@@ -147,7 +147,8 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
     wk = np.zeros((N_WORK, maxD))  # vectors on D (rows W_* of vsi.core.step)
 
     nrow = 0
-    hist, nrow = _push(hist, nrow)
+    hist = _grow(hist, nrow)
+    nrow += 1
     _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
             KB, UB, KBF, UBF, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, 0.0)
     min_u2 = 0.0
@@ -317,7 +318,9 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
         if F2 != 0.0 and is_wheel and fc2 / F2 < 0.0 and not lost:
             lost = True
             lost_at = Y - 0.5 * dY
-        hist, nrow = _push(hist, nrow)
+        if nrow >= hist.shape[0]:  # (a call that returns the array costs reference counts)
+            hist = _grow(hist, nrow)
+        nrow += 1
         _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
                 KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1, y2, drift)
         r = nrow - 1
@@ -376,7 +379,9 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
             e_struct = KB + UB + KBF + UBF
             span_energy[s] = e_struct
             s = s_new
-            hist, nrow = _push(hist, nrow)
+            if nrow >= hist.shape[0]:
+                hist = _grow(hist, nrow)
+            nrow += 1
             _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1,
                     vy2, KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1,
                     y2, 0.0)
@@ -428,13 +433,13 @@ def _block_elements(span_dofs, s, n, n_el, n_elements):
 
 
 @jit
-def _push(hist, nrow):
-    # append a row, doubling the buffer when full
-    if nrow >= hist.shape[0]:
-        new = np.empty((2 * hist.shape[0], hist.shape[1]))
-        new[:nrow] = hist[:nrow]
-        hist = new
-    return hist, nrow + 1
+def _grow(hist, nrow):
+    # the history with room for a row more: the buffer doubled when full
+    if nrow < hist.shape[0]:
+        return hist
+    new = np.empty((2 * hist.shape[0], hist.shape[1]))
+    new[:nrow] = hist[:nrow]
+    return new
 
 
 @jit
@@ -480,8 +485,12 @@ def _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, u2_contact, s, el_lo, e
     """Smallest (most downward) ``u2`` at the nodes and element midpoints of elements
     ``el_lo .. el_hi - 1`` and at the contact point."""
     low = 0.0
+    sp = el_lo // n_el  # the span of element e, counted up (no division in the loop)
+    e_next = (sp + 1) * n_el
     for e in range(el_lo, el_hi):
-        sp = e // n_el
+        if e == e_next:
+            sp += 1
+            e_next += n_el
         ia = el_dofs[e, 0]
         wa = q[ia] if ia >= 0 else 0.0
         wm = 0.0
