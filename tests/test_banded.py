@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from vsi.core.banded import (band_cholesky, band_matvec, band_pair_matvec, band_quadratic,
-                             band_solve, band_solve_split, bordered_solve)
+                             band_solve, band_solve_split, bordered_solve, tail_bandwidth)
 
 # (half-bandwidth p, number of columns n, block lo, block hi)
 CASES = [(5, 82, 0, 82), (5, 120, 37, 119), (5, 40, 3, 9), (5, 40, 10, 15), (5, 12, 0, 1),
@@ -126,3 +126,29 @@ def test_split_solve_is_the_solve_of_two_uncoupled_blocks(p, n, lo, mid, hi):
         A[idx, idx + d] = band[d, :n - d]
     np.testing.assert_allclose(x2[lo:hi], np.linalg.solve(A[lo:hi, lo:hi], b[lo:hi]),
                                rtol=1e-12, atol=1e-14)
+
+
+@pytest.mark.parametrize("lo, mid, hi", [(0, 49, 82), (10, 40, 70), (0, 78, 82)])
+def test_pair_product_skips_the_empty_diagonals_of_the_second_block(lo, mid, hi):
+    """A band whose second block (from ``mid``) has half-bandwidth 3 and no entries to the
+    first: the product restricted to the first block's diagonals beyond 3 is the dense one,
+    and tail_bandwidth finds the 3."""
+    rng = np.random.default_rng(mid)
+    n, p = 90, 5
+    bands = []
+    for _ in range(2):
+        band, _ = random_band(rng, p, n)
+        for d in range(1, p + 1):
+            for j in range(n - d):
+                if (j < mid <= j + d) or (j >= mid and d > 3):
+                    band[d, j] = 0.0
+        bands.append(band)
+    A, B = bands
+    assert tail_bandwidth(A, B, mid, hi) == 3
+    x, y = rng.normal(size=n), rng.normal(size=n)
+    Ax1, By1, Ax2, By2 = (np.zeros(n) for _ in range(4))
+    e1 = band_pair_matvec(A, B, x, y, Ax1, By1, lo, hi)
+    e2 = band_pair_matvec(A, B, x, y, Ax2, By2, lo, hi, mid, 3)
+    np.testing.assert_array_equal(Ax2[lo:hi], Ax1[lo:hi])
+    np.testing.assert_array_equal(By2[lo:hi], By1[lo:hi])
+    assert e2 == e1

@@ -35,12 +35,15 @@ def band_matvec(band, x, out, lo, hi):
 
 
 @jit
-def band_pair_matvec(A, B, x, y, Ax, By, lo, hi):
+def band_pair_matvec(A, B, x, y, Ax, By, lo, hi, mid=-1, p_tail=-1):
     """``Ax = A x`` and ``By = B y`` in one sweep over two bands of the same shape; returns
     ``(x . Ax, y . By)`` (twice the kinetic and strain energy when ``A, B = M, K``).
 
-    The lower and upper triangles go in separate loops, each free of loop-carried
-    dependencies, so that they vectorise."""
+    With ``mid`` (``lo < mid < hi``) and ``p_tail``, the diagonals beyond ``p_tail`` have no
+    entries in columns ``mid..hi-1`` (a span's axial DOFs, half-bandwidth 3, after its
+    bending DOFs, half-bandwidth 5) and are swept over the first part only. The lower and
+    upper triangles go in separate loops, each free of loop-carried dependencies, so that
+    they vectorise."""
     p1 = A.shape[0]
     ulo, uhi = U(lo), U(hi)
     for i in range(ulo, uhi):
@@ -48,10 +51,16 @@ def band_pair_matvec(A, B, x, y, Ax, By, lo, hi):
         By[i] = B[0, i] * y[i]
     for d in range(1, min(p1, hi - lo)):
         ud = U(d)
-        for j in range(ulo, uhi - ud):
+        end = hi
+        if lo < mid < hi and 0 <= p_tail < d:
+            end = mid
+            if end - lo <= d:
+                continue
+        uend = U(end)
+        for j in range(ulo, uend - ud):
             Ax[j] += A[ud, j] * x[j + ud]
             By[j] += B[ud, j] * y[j + ud]
-        for j in range(ulo, uhi - ud):
+        for j in range(ulo, uend - ud):
             Ax[j + ud] += A[ud, j] * x[j]
             By[j + ud] += B[ud, j] * y[j]
     ex = ey = 0.0
@@ -59,6 +68,20 @@ def band_pair_matvec(A, B, x, y, Ax, By, lo, hi):
         ex += x[i] * Ax[i]
         ey += y[i] * By[i]
     return ex, ey
+
+
+@jit
+def tail_bandwidth(A, B, mid, hi):
+    """Largest ``d`` with an entry ``A[j + d, j]`` or ``B[j + d, j]`` in columns
+    ``mid <= j < hi`` (``-1`` where ``mid`` is not inside the block)."""
+    if not 0 <= mid < hi:
+        return -1
+    p = 0
+    for d in range(1, A.shape[0]):
+        for j in range(mid, hi - d):
+            if A[d, j] != 0.0 or B[d, j] != 0.0:
+                p = d
+    return p
 
 
 @jit

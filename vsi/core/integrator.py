@@ -36,7 +36,8 @@ energy enters the ledger as that constant (columns ``H_KBF``, ``H_UBF``) until
 import numpy as np
 
 from ._jit import jit
-from .banded import U, band_cholesky, band_pair_matvec, band_quadratic, band_solve_split
+from .banded import (U, band_cholesky, band_pair_matvec, band_quadratic, band_solve_split,
+                     tail_bandwidth)
 from .kinematics import combine, contact_position, fields, jacobian, point_basis
 from .step import (N_WORK, W_DFD, W_GL, W_J1, W_J2, W_QD, W_VQD, inverse_columns,
                    neighbourhood, newton_step, project_velocities)
@@ -101,6 +102,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
     s = 0
     lo, hi = span_dofs[0, 0], span_dofs[0, 1]
     mid = span_split[0]  # bending DOFs [lo, mid), axial [mid, hi) (or -1: not split)
+    p_tail = tail_bandwidth(M_band, K_band, mid, hi)  # the axial DOFs' half-bandwidth
     el_lo, el_hi = _block_elements(span_dofs, 0, n, n_el, el_dofs.shape[0])
     q2 = q.reshape((1, n))  # the same memory, as the row a kinematics routine reads
     V = np.zeros((2, 6, 10))  # shape functions at the start / end of the step
@@ -287,7 +289,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
             for k in range(10):
                 V[0, f, k] = V[1, f, k]
         e0 = e1
-        kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
+        kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
         # the midpoint rule leaves the node velocities off the velocity constraint by an
         # alternating O(dt^2) error (the state stays second-order accurate and the energy
         # exact); it is measured here and removed only where the kinematics change
@@ -311,7 +313,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
                 hi, rq, U1, U2, fYw, Z1w, Z2w, wfw, zw, dvw)
             Numdiss += loss
             Wnum += drive
-            kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
+            kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
         KB, UB = 0.5 * kb2, 0.5 * ub2
 
         fc2 = -lam2
@@ -353,8 +355,9 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
                 UBF += UB
                 lo, hi = span_dofs[s_new, 0], span_dofs[s_new, 1]
                 mid = span_split[s_new]
+                p_tail = tail_bandwidth(M_band, K_band, mid, hi)
                 el_lo, el_hi = _block_elements(span_dofs, s_new, n, n_el, el_dofs.shape[0])
-                band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
+                band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
             e0 = point_basis(Y, s_new, span_start, h, n_el, n_spans, table, V, 0)
             fields(V, 0, e0, el_dofs, q2, 0, Fs, 0)
             J1Y, J2Y, j0, j1, j4, i3, i4 = jacobian(Fs, 0, alpha, beta, Rbar, so)
@@ -374,7 +377,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
             Wjump += jump
             Wext += jump
             y1, y2 = y1n, y2n
-            kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi)
+            kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
             KB, UB = 0.5 * kb2, 0.5 * ub2
             e_struct = KB + UB + KBF + UBF
             span_energy[s] = e_struct
