@@ -413,8 +413,8 @@ def main(argv=None) -> int:
     res["scaling_summary"]["chain_steps_per_span_ratio"] = chain_steps_ratio
     print(f"   from the table: time per span crossed, {n_max} spans / 1 span: chain "
           f"{chain_ratio:.2f}, continuous {cont_ratio:.2f}; chain time per step "
-          f"x{chain_step_ratio:.2f}, steps per span x{chain_steps_ratio:.2f} (the vehicle "
-          f"slows down)")
+          f"x{chain_step_ratio:.2f}, steps per span x{chain_steps_ratio:.2f} (the step "
+          f"follows the vehicle's speed span by span)")
     ich = res["chain_interleaved"] = interleaved_per_span_ratio(
         n_max, "simply_supported", 5 if not quick else 2)
     ico = res["continuous_interleaved"] = interleaved_per_span_ratio(
