@@ -39,7 +39,7 @@ from ._jit import jit
 from .banded import (U, band_cholesky, band_pair_matvec, band_quadratic, band_solve_split,
                      tail_bandwidth)
 from .kinematics import combine, contact_position, fields, jacobian, point_basis
-from .step import (N_WORK, W_DFD, W_GL, W_J1, W_J2, W_QD, W_VQD, inverse_columns,
+from .step import (N_WORK, W_DFD, W_GL, W_QD, W_VQD, inverse_columns,
                    neighbourhood, newton_step, project_velocities)
 
 # status codes (mapped to names and messages in vsi.result)
@@ -105,6 +105,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
     p_tail = tail_bandwidth(M_band, K_band, mid, hi)  # the axial DOFs' half-bandwidth
     el_lo, el_hi = _block_elements(span_dofs, 0, n, n_el, el_dofs.shape[0])
     q2 = q.reshape((1, n))  # the same memory, as the row a kinematics routine reads
+    vq2 = vq.reshape((1, n))
     V = np.zeros((2, 6, 10))  # shape functions at the start / end of the step
     Fs = np.zeros((4, 6))  # fields at the start / end of the step, at q_bar (kinematics)
     e0 = point_basis(Y, s, span_start, h, n_el, n_spans, table, V, 0)
@@ -294,20 +295,17 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
         # alternating O(dt^2) error (the state stays second-order accurate and the energy
         # exact); it is measured here and removed only where the kinematics change
         J1Y, J2Y, j0, j1, j4, i3, i4 = jacobian(Fs, 0, alpha, beta, Rbar, so)
-        for a in range(nD):
-            wk[W_J1, a] = 0.0
-            wk[W_J2, a] = 0.0
-        combine(wk, W_J1, V, 0, e0 - D_lo, el_loc, j0, j1, j4, i3, i4)
-        r1 = vy1 - J1Y * vY
-        r2 = vy2 - J2Y * vY
-        for a in range(nD):
-            r1 -= wk[W_J1, a] * vq[Dg[a]]
-            r2 -= wk[W_J2, a] * vq[Dg[a]]
+        # J_q vq from the fields of vq at the contact point (row 2 of Fs is free until the
+        # next Newton iteration): the Jacobian's rows are combinations of those fields
+        fields(V, 0, e0, el_dofs, vq2, 0, Fs, 2)
+        r1 = vy1 - J1Y * vY - (j0 * Fs[2, 0] + j1 * Fs[2, 1] + j4 * Fs[2, 4])
+        r2 = vy2 - J2Y * vY - (i3 * Fs[2, 3] + i4 * Fs[2, 4])
         drift = max(abs(r1), abs(r2))
         if landing:
             # at a span end, first make the velocities consistent with the kinematics they
             # leave; this O(dt^2) correction is numerical, not booked: energy_residual shows it
-            _to_block(wk, Dg, nD, Jw, lo, hi)
+            Jw[:, lo:hi] = 0.0
+            combine(Jw, 0, V, 0, e0, el_dofs, j0, j1, j4, i3, i4)
             vY, vy1, vy2, loss, drive = project_velocities(
                 vY, vq, vy1, vy2, J1Y, J2Y, Jw[0], Jw[1], prescribed, v0, M, Iy, M_band, LM, lo,
                 hi, rq, U1, U2, fYw, Z1w, Z2w, wfw, zw, dvw)
@@ -416,15 +414,6 @@ def span_step(h, speed, steps_per_element, dt_ax, dt_prev):
     if dt_ax > 0.0:
         dt = min(dt, dt_ax)
     return dt if np.isfinite(dt) and dt > 0.0 else dt_prev
-
-
-@jit
-def _to_block(wk, Dg, nD, Jw, lo, hi):
-    # a row vector on the neighbourhood D as a vector on the block [lo, hi)
-    Jw[:, lo:hi] = 0.0
-    for a in range(nD):
-        Jw[0, Dg[a]] = wk[W_J1, a]
-        Jw[1, Dg[a]] = wk[W_J2, a]
 
 
 @jit
