@@ -8,7 +8,8 @@ the loop; no ``fastmath``, because the energy ledger relies on IEEE-exact cancel
 (fields, Jacobian rows, dot products): numba inlines them into their callers, which saves
 the reference counting of every array handed to a compiled function (two atomic updates
 each). Measured on the paper case: 6 % faster, 1.5 s more for a cold compilation (of 30 s).
-The larger functions stay separate: inlining those too cost 16 s more to compile for 5 %.
+The larger functions stay separate: inlining the per-step helpers and the banded
+routines as well took a cold compilation to 52 s and made the step slower.
 """
 
 from numba import njit

@@ -155,38 +155,64 @@ def band_solve(L, b, x, lo, hi):
 
 @jit_inline
 def _solve_p5(L, b, x, lo, hi):
-    # band_solve at half-bandwidth 5, hi - lo > 5 (unsigned lo, hi); x1 .. x5 hold the
-    # entries solved one to five rows before. Every row subtracts its terms in one order,
-    # the farthest first, so that a block solved alone and as part of a larger matrix with
-    # no entries between them give the same bits (free_spans="modal" vs "integrated")
-    one, two, three, four, five = U(1), U(2), U(3), U(4), U(5)
-    x1 = x2 = x3 = x4 = x5 = 0.0
-    for k in range(five):
-        i = lo + U(k)
+    # band_solve at half-bandwidth 5, hi - lo > 5 (unsigned lo, hi)
+    five = U(5)
+    _first_rows(L, b, x, lo)
+    _forward_p5(L, b, x, lo + five, hi)
+    _last_rows(L, x, hi)
+    _backward_p5(L, x, lo, hi - five)
+
+
+# The pieces of the sweeps at half-bandwidth 5 (unsigned indices). Every row subtracts its
+# terms in one order, the farthest first, so that a block solved alone and as part of a
+# larger matrix with no entries between them give the same bits (free_spans="modal" vs
+# "integrated"). Inside a block the last five solved entries are held in registers
+# (x1 .. x5: one to five rows away) and the newest is subtracted last.
+
+@jit_inline
+def _first_rows(L, b, x, start):
+    # the forward sweep's first five rows of a block starting at `start`
+    for k in range(U(5)):
+        i = start + k
         s = b[i]
-        for m in range(k):  # the order of the loop below: the farthest entry first
-            d = U(k - m)
+        for m in range(k):
+            d = k - m
             s -= L[d, i - d] * x[i - d]
-        xi = s * L[0, i]
-        x[i] = xi
-        x5, x4, x3, x2, x1 = x4, x3, x2, x1, xi
-    for i in range(lo + five, hi):
+        x[i] = s * L[0, i]
+
+
+@jit_inline
+def _forward_p5(L, b, x, i0, i1):
+    # forward sweep over rows i0 .. i1 - 1, at least five rows into their block
+    one, two, three, four, five = U(1), U(2), U(3), U(4), U(5)
+    x1, x2, x3, x4, x5 = x[i0 - one], x[i0 - two], x[i0 - three], x[i0 - four], x[i0 - five]
+    for i in range(i0, i1):
         s = (b[i] - L[5, i - five] * x5 - L[4, i - four] * x4 - L[3, i - three] * x3
              - L[2, i - two] * x2)
         xi = (s - L[1, i - one] * x1) * L[0, i]
         x[i] = xi
         x5, x4, x3, x2, x1 = x4, x3, x2, x1, xi
-    for k in range(five):
-        i = hi - one - U(k)
+
+
+@jit_inline
+def _last_rows(L, x, end):
+    # the backward sweep's first five rows of a block ending before `end`
+    for k in range(U(5)):
+        i = end - U(1) - k
         s = x[i]
         for m in range(k):
-            d = U(k - m)
+            d = k - m
             s -= L[d, i] * x[i + d]
-        xi = s * L[0, i]
-        x[i] = xi
-        x5, x4, x3, x2, x1 = x4, x3, x2, x1, xi
-    for k in range(five, hi - lo):
-        i = hi - one - k
+        x[i] = s * L[0, i]
+
+
+@jit_inline
+def _backward_p5(L, x, i0, i1):
+    # backward sweep over rows i1 - 1 down to i0, at least five rows before their block's end
+    one, two, three, four = U(1), U(2), U(3), U(4)
+    x1, x2, x3, x4, x5 = x[i1], x[i1 + one], x[i1 + two], x[i1 + three], x[i1 + four]
+    for k in range(i1 - i0):
+        i = i1 - one - k
         s = x[i] - L[5, i] * x5 - L[4, i] * x4 - L[3, i] * x3 - L[2, i] * x2
         xi = (s - L[1, i] * x1) * L[0, i]
         x[i] = xi
@@ -209,19 +235,13 @@ def band_solve_split(L, b, x, lo, mid, hi):
     one, two, three, four, five = U(1), U(2), U(3), U(4), U(5)
     ulo, umid, uhi = U(lo), U(mid), U(hi)
     na, nc = umid - ulo, uhi - umid
-    n_both = min(na, nc)
-    for start in (ulo, umid):  # the first five rows of each part, as in _solve_p5
-        for k in range(five):
-            i = start + U(k)
-            s = b[i]
-            for m in range(k):
-                d = U(k - m)
-                s -= L[d, i - d] * x[i - d]
-            x[i] = s * L[0, i]
+    n_both, n_long = min(na, nc), max(na, nc)
+    _first_rows(L, b, x, ulo)
+    _first_rows(L, b, x, umid)
     a1, a2, a3, a4, a5 = x[ulo + four], x[ulo + three], x[ulo + two], x[ulo + one], x[ulo]
     c1, c2, c3, c4, c5 = (x[umid + four], x[umid + three], x[umid + two], x[umid + one],
                           x[umid])
-    for k in range(five, n_both):
+    for k in range(five, n_both):  # _forward_p5 on both parts at once
         i = ulo + k
         j = umid + k
         sa = (b[i] - L[5, i - five] * a5 - L[4, i - four] * a4 - L[3, i - three] * a3
@@ -234,28 +254,14 @@ def band_solve_split(L, b, x, lo, mid, hi):
         x[j] = xc
         a5, a4, a3, a2, a1 = a4, a3, a2, a1, xa
         c5, c4, c3, c2, c1 = c4, c3, c2, c1, xc
-    # the rest of the longer part
-    start = ulo if na > nc else umid
-    if nc > na:
-        a1, a2, a3, a4, a5 = c1, c2, c3, c4, c5
-    for k in range(n_both, max(na, nc)):
-        i = start + k
-        s = (b[i] - L[5, i - five] * a5 - L[4, i - four] * a4 - L[3, i - three] * a3
-             - L[2, i - two] * a2)
-        xa = (s - L[1, i - one] * a1) * L[0, i]
-        x[i] = xa
-        a5, a4, a3, a2, a1 = a4, a3, a2, a1, xa
-    for end in (umid, uhi):  # backward: the last five rows of each part
-        for k in range(five):
-            i = end - one - U(k)
-            s = x[i]
-            for m in range(k):
-                d = U(k - m)
-                s -= L[d, i] * x[i + d]
-            x[i] = s * L[0, i]
-    a1, a2, a3, a4, a5 = x[umid - five], x[umid - four], x[umid - three], x[umid - two], x[umid - one]
+    start = ulo if na > nc else umid  # the rest of the longer part
+    _forward_p5(L, b, x, start + n_both, start + n_long)
+    _last_rows(L, x, umid)
+    _last_rows(L, x, uhi)
+    a1, a2, a3, a4, a5 = (x[umid - five], x[umid - four], x[umid - three], x[umid - two],
+                          x[umid - one])
     c1, c2, c3, c4, c5 = x[uhi - five], x[uhi - four], x[uhi - three], x[uhi - two], x[uhi - one]
-    for k in range(five, n_both):
+    for k in range(five, n_both):  # _backward_p5 on both parts at once
         i = umid - one - k
         j = uhi - one - k
         sa = x[i] - L[5, i] * a5 - L[4, i] * a4 - L[3, i] * a3 - L[2, i] * a2
@@ -267,14 +273,7 @@ def band_solve_split(L, b, x, lo, mid, hi):
         a5, a4, a3, a2, a1 = a4, a3, a2, a1, xa
         c5, c4, c3, c2, c1 = c4, c3, c2, c1, xc
     end = umid if na > nc else uhi
-    if nc > na:
-        a1, a2, a3, a4, a5 = c1, c2, c3, c4, c5
-    for k in range(n_both, max(na, nc)):
-        i = end - one - k
-        s = x[i] - L[5, i] * a5 - L[4, i] * a4 - L[3, i] * a3 - L[2, i] * a2
-        xa = (s - L[1, i] * a1) * L[0, i]
-        x[i] = xa
-        a5, a4, a3, a2, a1 = a4, a3, a2, a1, xa
+    _backward_p5(L, x, end - n_long, end - n_both)
 
 
 @jit
