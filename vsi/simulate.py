@@ -13,6 +13,7 @@ import numpy as np
 
 from . import _validate as check
 from .core import integrator as core
+from .core import layout
 from .core.free_spans import free_vibration
 from .fem.assembly import Mesh, assemble
 from .fem.modal import SpanModes, span_modes
@@ -103,15 +104,15 @@ def simulate(guideway: Guideway, vehicle: Vehicle, entry_speed: float,
 
     veh = _vehicle_vector(vehicle, opts)
     q_scale = _deflection_scale(guideway, vehicle)
-    opt = np.zeros(core.N_OPT)
-    opt[core.O_V0], opt[core.O_DT], opt[core.O_TMAX] = v0, dt, t_max
-    opt[core.O_MAXSTEPS], opt[core.O_TOL] = max_steps, opts.newton_tol
-    opt[core.O_MAXIT] = opts.newton_max_iter
-    opt[core.O_STOPLOSS] = float(opts.stop_on_contact_loss)
-    opt[core.O_PRESCRIBED] = float(motion == "prescribed")
-    opt[core.O_QSCALE], opt[core.O_YSCALE] = q_scale, h_min
-    opt[core.O_DTAX] = dt_ax
-    opt[core.O_SPE] = 0.0 if opts.dt else opts.steps_per_element
+    opt = np.zeros(layout.N_OPT)
+    opt[layout.O_V0], opt[layout.O_DT], opt[layout.O_TMAX] = v0, dt, t_max
+    opt[layout.O_MAXSTEPS], opt[layout.O_TOL] = max_steps, opts.newton_tol
+    opt[layout.O_MAXIT] = opts.newton_max_iter
+    opt[layout.O_STOPLOSS] = float(opts.stop_on_contact_loss)
+    opt[layout.O_PRESCRIBED] = float(motion == "prescribed")
+    opt[layout.O_QSCALE], opt[layout.O_YSCALE] = q_scale, h_min
+    opt[layout.O_DTAX] = dt_ax
+    opt[layout.O_SPE] = 0.0 if opts.dt else opts.steps_per_element
     a0, a1 = _rayleigh(guideway.damping_ratio, f1)
     H_el, H_mid, e_mid = _evaluation_rows(guideway, n_el)
     capacity = int(min(max_steps, 1.5 * L_total / (v0 * dt_min))) + 64
@@ -156,17 +157,17 @@ def simulate(guideway: Guideway, vehicle: Vehicle, entry_speed: float,
 
 
 def _vehicle_vector(vehicle: Vehicle, opts: SolverOptions) -> np.ndarray:
-    veh = np.zeros(core.N_VEH)
+    veh = np.zeros(layout.N_VEH)
     wheel = vehicle.model == "wheel"
-    veh[core.V_M] = vehicle.mass
-    veh[core.V_IY] = vehicle.rotary_inertia / vehicle.wheel_radius**2 if wheel else 0.0
-    veh[core.V_TR] = vehicle.torque / vehicle.wheel_radius if wheel else 0.0
-    veh[core.V_RBAR] = vehicle.offset
-    veh[core.V_F1], veh[core.V_F2] = vehicle.force_x, vehicle.force_y
-    veh[core.V_ALPHA] = 0.0 if vehicle.model == "magnet_c" else 1.0
-    veh[core.V_BETA] = -vehicle.offset
-    veh[core.V_SO] = 1.0 if opts.contact == "second_order" else 0.0
-    veh[core.V_WHEEL] = 1.0 if wheel else 0.0
+    veh[layout.V_M] = vehicle.mass
+    veh[layout.V_IY] = vehicle.rotary_inertia / vehicle.wheel_radius**2 if wheel else 0.0
+    veh[layout.V_TR] = vehicle.torque / vehicle.wheel_radius if wheel else 0.0
+    veh[layout.V_RBAR] = vehicle.offset
+    veh[layout.V_F1], veh[layout.V_F2] = vehicle.force_x, vehicle.force_y
+    veh[layout.V_ALPHA] = 0.0 if vehicle.model == "magnet_c" else 1.0
+    veh[layout.V_BETA] = -vehicle.offset
+    veh[layout.V_SO] = 1.0 if opts.contact == "second_order" else 0.0
+    veh[layout.V_WHEEL] = 1.0 if wheel else 0.0
     return veh
 
 

@@ -16,7 +16,7 @@ unsigned: numba promotes a mix of ``uint64`` and ``int64`` to ``float64``.
 
 import numpy as np
 
-from ._jit import jit, jit_inline
+from ._jit import hold, jit, jit_inline
 
 U = np.uint64
 
@@ -133,24 +133,31 @@ def band_solve(L, b, x, lo, hi):
     which leaves one multiply-add and one multiply on the chain per row (2.5 times faster
     than the general loop below).
     """
+    _solve(L, b, x, lo, hi)
+
+
+@jit_inline
+def _solve(L, b, x, lo, hi):
+    # band_solve, inlined where a caller must stay free of calls (vsi.core._jit.hold)
     if L.shape[0] == 6 and hi - lo > 5:
         _solve_p5(L, b, x, U(lo), U(hi))
-        return
-    p = U(L.shape[0] - 1)
-    ulo, uhi = U(lo), U(hi)
-    for i in range(ulo, uhi):
-        x[i] = b[i]
-    for j in range(ulo, uhi):
-        xj = x[j] * L[0, j]
-        x[j] = xj
-        for d in range(U(1), min(p, uhi - U(1) - j) + U(1)):
-            x[j + d] -= L[d, j] * xj
-    for k in range(uhi - ulo):
-        i = uhi - U(1) - U(k)
-        s = x[i]
-        for d in range(U(1), min(p, uhi - U(1) - i) + U(1)):
-            s -= L[d, i] * x[i + d]
-        x[i] = s * L[0, i]
+    else:
+        p = U(L.shape[0] - 1)
+        ulo, uhi = U(lo), U(hi)
+        for i in range(ulo, uhi):
+            x[i] = b[i]
+        for j in range(ulo, uhi):
+            xj = x[j] * L[0, j]
+            x[j] = xj
+            for d in range(U(1), min(p, uhi - U(1) - j) + U(1)):
+                x[j + d] -= L[d, j] * xj
+        for k in range(uhi - ulo):
+            i = uhi - U(1) - U(k)
+            s = x[i]
+            for d in range(U(1), min(p, uhi - U(1) - i) + U(1)):
+                s -= L[d, i] * x[i + d]
+            x[i] = s * L[0, i]
+    hold(L, b, x)
 
 
 @jit_inline
@@ -230,50 +237,52 @@ def band_solve_split(L, b, x, lo, mid, hi):
     whole block when either part is five rows or fewer or the half-bandwidth is not 5.
     """
     if L.shape[0] != 6 or mid - lo <= 5 or hi - mid <= 5:
-        band_solve(L, b, x, lo, hi)
-        return
-    one, two, three, four, five = U(1), U(2), U(3), U(4), U(5)
-    ulo, umid, uhi = U(lo), U(mid), U(hi)
-    na, nc = umid - ulo, uhi - umid
-    n_both, n_long = min(na, nc), max(na, nc)
-    _first_rows(L, b, x, ulo)
-    _first_rows(L, b, x, umid)
-    a1, a2, a3, a4, a5 = x[ulo + four], x[ulo + three], x[ulo + two], x[ulo + one], x[ulo]
-    c1, c2, c3, c4, c5 = (x[umid + four], x[umid + three], x[umid + two], x[umid + one],
-                          x[umid])
-    for k in range(five, n_both):  # _forward_p5 on both parts at once
-        i = ulo + k
-        j = umid + k
-        sa = (b[i] - L[5, i - five] * a5 - L[4, i - four] * a4 - L[3, i - three] * a3
-              - L[2, i - two] * a2)
-        sc = (b[j] - L[5, j - five] * c5 - L[4, j - four] * c4 - L[3, j - three] * c3
-              - L[2, j - two] * c2)
-        xa = (sa - L[1, i - one] * a1) * L[0, i]
-        xc = (sc - L[1, j - one] * c1) * L[0, j]
-        x[i] = xa
-        x[j] = xc
-        a5, a4, a3, a2, a1 = a4, a3, a2, a1, xa
-        c5, c4, c3, c2, c1 = c4, c3, c2, c1, xc
-    start = ulo if na > nc else umid  # the rest of the longer part
-    _forward_p5(L, b, x, start + n_both, start + n_long)
-    _last_rows(L, x, umid)
-    _last_rows(L, x, uhi)
-    a1, a2, a3, a4, a5 = (x[umid - five], x[umid - four], x[umid - three], x[umid - two],
-                          x[umid - one])
-    c1, c2, c3, c4, c5 = x[uhi - five], x[uhi - four], x[uhi - three], x[uhi - two], x[uhi - one]
-    for k in range(five, n_both):  # _backward_p5 on both parts at once
-        i = umid - one - k
-        j = uhi - one - k
-        sa = x[i] - L[5, i] * a5 - L[4, i] * a4 - L[3, i] * a3 - L[2, i] * a2
-        sc = x[j] - L[5, j] * c5 - L[4, j] * c4 - L[3, j] * c3 - L[2, j] * c2
-        xa = (sa - L[1, i] * a1) * L[0, i]
-        xc = (sc - L[1, j] * c1) * L[0, j]
-        x[i] = xa
-        x[j] = xc
-        a5, a4, a3, a2, a1 = a4, a3, a2, a1, xa
-        c5, c4, c3, c2, c1 = c4, c3, c2, c1, xc
-    end = umid if na > nc else uhi
-    _backward_p5(L, x, end - n_long, end - n_both)
+        _solve(L, b, x, lo, hi)
+    else:
+        one, two, three, four, five = U(1), U(2), U(3), U(4), U(5)
+        ulo, umid, uhi = U(lo), U(mid), U(hi)
+        na, nc = umid - ulo, uhi - umid
+        n_both, n_long = min(na, nc), max(na, nc)
+        _first_rows(L, b, x, ulo)
+        _first_rows(L, b, x, umid)
+        a1, a2, a3, a4, a5 = x[ulo + four], x[ulo + three], x[ulo + two], x[ulo + one], x[ulo]
+        c1, c2, c3, c4, c5 = (x[umid + four], x[umid + three], x[umid + two], x[umid + one],
+                              x[umid])
+        for k in range(five, n_both):  # _forward_p5 on both parts at once
+            i = ulo + k
+            j = umid + k
+            sa = (b[i] - L[5, i - five] * a5 - L[4, i - four] * a4 - L[3, i - three] * a3
+                  - L[2, i - two] * a2)
+            sc = (b[j] - L[5, j - five] * c5 - L[4, j - four] * c4 - L[3, j - three] * c3
+                  - L[2, j - two] * c2)
+            xa = (sa - L[1, i - one] * a1) * L[0, i]
+            xc = (sc - L[1, j - one] * c1) * L[0, j]
+            x[i] = xa
+            x[j] = xc
+            a5, a4, a3, a2, a1 = a4, a3, a2, a1, xa
+            c5, c4, c3, c2, c1 = c4, c3, c2, c1, xc
+        start = ulo if na > nc else umid  # the rest of the longer part
+        _forward_p5(L, b, x, start + n_both, start + n_long)
+        _last_rows(L, x, umid)
+        _last_rows(L, x, uhi)
+        a1, a2, a3, a4, a5 = (x[umid - five], x[umid - four], x[umid - three], x[umid - two],
+                              x[umid - one])
+        c1, c2, c3, c4, c5 = (x[uhi - five], x[uhi - four], x[uhi - three], x[uhi - two],
+                              x[uhi - one])
+        for k in range(five, n_both):  # _backward_p5 on both parts at once
+            i = umid - one - k
+            j = uhi - one - k
+            sa = x[i] - L[5, i] * a5 - L[4, i] * a4 - L[3, i] * a3 - L[2, i] * a2
+            sc = x[j] - L[5, j] * c5 - L[4, j] * c4 - L[3, j] * c3 - L[2, j] * c2
+            xa = (sa - L[1, i] * a1) * L[0, i]
+            xc = (sc - L[1, j] * c1) * L[0, j]
+            x[i] = xa
+            x[j] = xc
+            a5, a4, a3, a2, a1 = a4, a3, a2, a1, xa
+            c5, c4, c3, c2, c1 = c4, c3, c2, c1, xc
+        end = umid if na > nc else uhi
+        _backward_p5(L, x, end - n_long, end - n_both)
+    hold(L, b, x)
 
 
 @jit

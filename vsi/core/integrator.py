@@ -35,11 +35,14 @@ energy enters the ledger as that constant (columns ``H_KBF``, ``H_UBF``) until
 
 import numpy as np
 
-from ._jit import jit
+from ._jit import hold, jit
 from .banded import (U, band_cholesky, band_pair_matvec, band_quadratic, band_solve_split,
                      tail_bandwidth)
 from .kinematics import combine, contact_position, fields, jacobian, point_basis
-from .step import (N_WORK, W_DFD, W_GL, W_QD, W_VQD, inverse_columns,
+from .layout import (O_DT, O_DTAX, O_MAXSTEPS, O_PRESCRIBED, O_SPE, O_STOPLOSS, O_TMAX, O_V0,
+                     O_YSCALE, V_ALPHA, V_BETA, V_F1, V_F2, V_IY, V_M, V_RBAR, V_SO, V_TR,
+                     V_WHEEL)
+from .step import (N_WORK, W_DFD, W_GL, W_QD, W_VQD, constraint_drift, inverse_columns,
                    neighbourhood, newton_step, project_velocities)
 
 # status codes (mapped to names and messages in vsi.result)
@@ -50,11 +53,6 @@ RUNNING, EXITED, STALLED, DIVERGED, TIME_LIMIT, CONTACT_LOST = 0, 1, 2, 3, 4, 5
  H_DISS, H_IMPACT, H_JUMP, H_FC1, H_FC2, H_VMID, H_P, H_Y1, H_Y2, H_DRIFT, H_ITER,
  H_NUMDISS, H_KBF, H_UBF, N_HIST) = range(28)
 
-# vehicle parameter vector
-V_M, V_IY, V_TR, V_RBAR, V_F1, V_F2, V_ALPHA, V_BETA, V_SO, V_WHEEL, N_VEH = range(11)
-# solver option vector
-(O_V0, O_DT, O_TMAX, O_MAXSTEPS, O_TOL, O_MAXIT, O_STOPLOSS, O_PRESCRIBED, O_QSCALE,
- O_YSCALE, O_DTAX, O_SPE, N_OPT) = range(13)
 # info vector returned
 (I_STATUS, I_NROWS, I_T, I_Y, I_EXIT_SPEED, I_E_STRUCT, I_LOST, I_LOST_AT, I_MIN_U2,
  I_FAIL_T, N_INFO) = range(11)
@@ -79,9 +77,9 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
     F1, F2, alpha, beta, so = veh[V_F1], veh[V_F2], veh[V_ALPHA], veh[V_BETA], veh[V_SO]
     is_wheel = veh[V_WHEEL] > 0.5
     v0, dt_nom, t_max = opt[O_V0], opt[O_DT], opt[O_TMAX]
-    max_steps, tol, max_it = int(opt[O_MAXSTEPS]), opt[O_TOL], int(opt[O_MAXIT])
+    max_steps = int(opt[O_MAXSTEPS])
     stop_on_loss, prescribed = opt[O_STOPLOSS] > 0.5, opt[O_PRESCRIBED] > 0.5
-    q_scale, Y_scale = opt[O_QSCALE], opt[O_YSCALE]
+    Y_scale = opt[O_YSCALE]
     # O_DT is the step on the first span; with O_SPE > 0 every later span gets its own
     # (span_step), from the speed at which the contact point enters it
     dt_ax, spe = opt[O_DTAX], opt[O_SPE]
@@ -122,16 +120,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
     dfree = np.zeros(n)
     dq = np.zeros(n)
     unit = np.zeros(n)
-    Jw = np.zeros((2, n))
-    rq = np.zeros(n)
-    U1 = np.zeros(n)
-    U2 = np.zeros(n)
-    fYw = np.zeros(n)
-    Z1w = np.zeros(n)
-    Z2w = np.zeros(n)
-    wfw = np.zeros(n)
-    zw = np.zeros(n)
-    dvw = np.zeros(n)
+    pw = np.zeros((11, n))  # work rows of the velocity projection (_project)
     A_band = np.empty_like(M_band)
     LA = np.empty_like(M_band)
     LM = np.empty_like(M_band)
@@ -140,17 +129,18 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
     # the neighbourhood D of the contact point and the block W of A^-1 (vsi.core.step)
     n_loc_max = min(MAX_LOCAL_ELEMENTS, n_el)
     maxD = 5 * n_loc_max + 5
-    Dg = np.zeros(maxD, dtype=np.int64)
-    Dg_old = np.zeros(maxD, dtype=np.int64)
+    # double buffers, row c the current neighbourhood and 1 - c the previous one (swapping
+    # two array variables instead would cost reference counts at every step)
+    Dg = np.zeros((2, maxD), dtype=np.int64)
+    Wt = np.zeros((2, maxD, n))
+    c = 0
     el_loc = np.zeros((n_loc_max, 10), dtype=np.int64)
-    Wt = np.zeros((maxD, n))
-    W_old = np.zeros((maxD, n))
     WDD = np.zeros((maxD, maxD))
     nD, nD_old, D_lo, D_n, W_ok = 0, 0, -1, 0, False
     wk = np.zeros((N_WORK, maxD))  # vectors on D (rows W_* of vsi.core.step)
 
     nrow = 0
-    hist = _grow(hist, nrow)
+    hist = _grow(hist, nrow, 1)
     nrow += 1
     _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
             KB, UB, KBF, UBF, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, 0.0)
@@ -162,237 +152,220 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
     dt = dt_nom
 
     while status == RUNNING:
-        if steps >= max_steps or t >= t_max - 1e-12 * dt_nom:
-            status = TIME_LIMIT
-            break
-        target = span_end[s]
-        dt = min(dt_nom, t_max - t)
-        speed = v0 if prescribed else vY
-        # land exactly on the span end with a step of 0.5 to 1.5 nominal steps: a change of
-        # kinematics must sit on a step boundary, and a tiny step would amplify round-off
-        landing = Y + 1.5 * speed * dt >= target
-        if landing:
-            dt = min((target - Y) / speed, 1.5 * dt_nom) if speed > 0.0 else dt
-        ok = False
-        wide = False
-        halvings = 0
-        it = 0
-        e1 = -1
-        lam1 = lam2 = G1Y = G2Y = 0.0
-        dY = 0.0
-        dt_prev, Y_prev = 0.0, Y
-        for attempt in range(60):
-            if dt != dt_fact or lo != lo_fact:
-                for d in range(M_band.shape[0]):
-                    for j in range(lo, hi):
-                        A_band[d, j] = ((2.0 / dt**2 + a0 / dt) * M_band[d, j]
-                                        + (0.5 + a1 / dt) * K_band[d, j])
-                if not band_cholesky(A_band, LA, lo, hi):
-                    break
-                dt_fact, lo_fact = dt, lo
-                W_ok = False
-            # free response of the structure over the step, and the elements it may visit
-            c_v = 2.0 / dt
-            for i in range(U(lo), U(hi)):
-                dfree[i] = c_v * Mv[i] - Kq[i]
-            band_solve_split(LA, dfree, dfree, lo, mid, hi)
-            last = (s + 1) * n_el - 1
-            reach = int(1.5 * max(speed, 0.0) * dt / h[s]) + 2
-            n_loc = min(reach, n_loc_max, last - e0 + 1)
-            # a step that cannot reach the end of its element needs that element alone: D
-            # has 10 DOFs instead of 15, and Newton's O(|D|^2) work halves (if an iterate
-            # leaves it all the same, the step is retried on the wider D)
-            e_end = span_start[s] + (e0 - s * n_el + 1) * h[s]
-            if not wide and Y + 2.0 * max(speed, 0.0) * dt < e_end:
-                n_loc = 1
-            if not (W_ok and e0 == D_lo and n_loc == D_n):
-                Dg, Dg_old = Dg_old, Dg
-                Wt, W_old = W_old, Wt
-                nD_old = nD
-                nD = neighbourhood(e0, n_loc, el_dofs, Dg, el_loc)
-                inverse_columns(LA, lo, mid, hi, Dg, nD, Dg_old, nD_old, W_ok, W_old, Wt,
-                                WDD, unit)
-                D_lo, D_n, W_ok = e0, n_loc, True
-            for a in range(nD):
-                i = Dg[a]
-                wk[W_QD, a] = q[i]
-                wk[W_VQD, a] = vq[i]
-                wk[W_DFD, a] = dfree[i]
-            conv, it, e1, dY, lam1, lam2, G1Y, G2Y = newton_step(
-                dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, h, n_el,
-                n_spans, table, V, Fs, D_lo, D_n, el_loc, nD, wk, WDD, M, Iy, TR, Rbar, F1,
-                F2, alpha, beta, so, tol, max_it, q_scale, Y_scale)
-            if not conv:
-                if e1 < 0 and not wide:
-                    wide = True  # the contact point left the element: widen D, same dt
+        # the history grows here, between runs of steps, so that the step loop never rebinds
+        # it (a rebound array costs reference counts at every pass); a step records one row,
+        # two at a change of span
+        hist = _grow(hist, nrow, 2)
+        while status == RUNNING and nrow + 2 <= hist.shape[0]:
+            if steps >= max_steps or t >= t_max - 1e-12 * dt_nom:
+                status = TIME_LIMIT
+                break
+            target = span_end[s]
+            dt = min(dt_nom, t_max - t)
+            speed = v0 if prescribed else vY
+            # land exactly on the span end with a step of 0.5 to 1.5 nominal steps: a change of
+            # kinematics must sit on a step boundary, and a tiny step would amplify round-off
+            landing = Y + 1.5 * speed * dt >= target
+            if landing:
+                dt = min((target - Y) / speed, 1.5 * dt_nom) if speed > 0.0 else dt
+            ok = False
+            wide = False
+            halvings = 0
+            it = 0
+            e1 = -1
+            lam1 = lam2 = G1Y = G2Y = 0.0
+            dY = 0.0
+            dt_prev, Y_prev = 0.0, Y
+            for attempt in range(60):
+                if dt != dt_fact or lo != lo_fact:
+                    for d in range(M_band.shape[0]):
+                        for j in range(lo, hi):
+                            A_band[d, j] = ((2.0 / dt**2 + a0 / dt) * M_band[d, j]
+                                            + (0.5 + a1 / dt) * K_band[d, j])
+                    if not band_cholesky(A_band, LA, lo, hi):
+                        break
+                    dt_fact, lo_fact = dt, lo
+                    W_ok = False
+                # free response of the structure over the step, and the elements it may visit
+                c_v = 2.0 / dt
+                for i in range(U(lo), U(hi)):
+                    dfree[i] = c_v * Mv[i] - Kq[i]
+                band_solve_split(LA, dfree, dfree, lo, mid, hi)
+                last = (s + 1) * n_el - 1
+                reach = int(1.5 * max(speed, 0.0) * dt / h[s]) + 2
+                n_loc = min(reach, n_loc_max, last - e0 + 1)
+                # a step that cannot reach the end of its element needs that element alone: D
+                # has 10 DOFs instead of 15, and Newton's O(|D|^2) work halves (if an iterate
+                # leaves it all the same, the step is retried on the wider D)
+                e_end = span_start[s] + (e0 - s * n_el + 1) * h[s]
+                if not wide and Y + 2.0 * max(speed, 0.0) * dt < e_end:
+                    n_loc = 1
+                if not (W_ok and e0 == D_lo and n_loc == D_n):
+                    c = 1 - c
+                    nD_old = nD
+                    nD = neighbourhood(e0, n_loc, el_dofs, Dg, c, el_loc)
+                    inverse_columns(LA, lo, mid, hi, Dg, c, nD, nD_old, W_ok, Wt, WDD, unit)
+                    D_lo, D_n, W_ok = e0, n_loc, True
+                for a in range(nD):
+                    i = Dg[c, a]
+                    wk[W_QD, a] = q[i]
+                    wk[W_VQD, a] = vq[i]
+                    wk[W_DFD, a] = dfree[i]
+                conv, it, e1, dY, lam1, lam2, G1Y, G2Y = newton_step(
+                    dt, Y, vY, y1, y2, vy1, vy2, s, e0, span_start, h, n_el, n_spans, table, V,
+                    Fs, D_lo, D_n, el_loc, nD, wk, WDD, veh, opt)
+                if not conv:
+                    if e1 < 0 and not wide:
+                        wide = True  # the contact point left the element: widen D, same dt
+                        continue
+                    if halvings >= 6:
+                        break
+                    halvings += 1  # a hard step: retry it with half the step size
+                    dt *= 0.5
+                    landing = False
                     continue
-                if halvings >= 6:
-                    break
-                halvings += 1  # a hard step: retry it with half the step size
-                dt *= 0.5
-                landing = False
-                continue
-            Yn = Y + dY
-            if prescribed or not landing:
-                if Yn <= target or prescribed:
+                Yn = Y + dY
+                if prescribed or not landing:
+                    if Yn <= target or prescribed:
+                        ok = True
+                        break
+                    landing = True  # an unexpected overshoot: locate the span end instead
+                if abs(Yn - target) <= 1e-11 * Y_scale:
                     ok = True
                     break
-                landing = True  # an unexpected overshoot: locate the span end instead
-            if abs(Yn - target) <= 1e-11 * Y_scale:
-                ok = True
+                # secant on dt for Y(t + dt) = target (Y is smooth and nearly linear in dt)
+                slope = (Yn - Y_prev) / (dt - dt_prev)
+                dt_prev, Y_prev = dt, Yn
+                if not slope > 0.0:
+                    break
+                dt = dt + (target - Yn) / slope
+                if not dt > 0.0:
+                    break
+            if not ok:
+                status = DIVERGED
+                fail_t = t
                 break
-            # secant on dt for Y(t + dt) = target (Y is smooth and nearly linear in dt)
-            slope = (Yn - Y_prev) / (dt - dt_prev)
-            dt_prev, Y_prev = dt, Yn
-            if not slope > 0.0:
-                break
-            dt = dt + (target - Yn) / slope
-            if not dt > 0.0:
-                break
-        if not ok:
-            status = DIVERGED
-            fail_t = t
-            break
 
-        # accept the step: the structure's increment on its whole block
-        for i in range(U(lo), U(hi)):
-            dq[i] = dfree[i]
-        for a in range(nD):
-            ga = wk[W_GL, a]
-            if ga != 0.0:
-                for i in range(U(lo), U(hi)):
-                    dq[i] -= ga * Wt[a, i]
-        Y1 = Y + dY
-        g1, g2 = contact_position(Fs, 1, alpha, beta, Rbar, so)
-        y1n, y2n = Y1 + g1, Rbar + g2
-        vy1 = 2.0 * (y1n - y1) / dt - vy1
-        vy2 = 2.0 * (y2n - y2) / dt - vy2
-        vY_new = v0 if prescribed else 2.0 * dY / dt - vY
-        v_mid = dY / dt  # midpoint velocity; Yddot at the nodes is formed from it
-        P = 0.0
-        if prescribed:
-            P = G1Y * lam1 + G2Y * lam2 - TR
-            Wdrv += P * dY
-        if damped:
-            Diss += (a0 * band_quadratic(M_band, dq, lo, hi)
-                     + a1 * band_quadratic(K_band, dq, lo, hi)) / dt
-        Wext += F1 * (y1n - y1) + F2 * (y2n - y2) + TR * dY
-        c_v = 2.0 / dt
-        for i in range(U(lo), U(hi)):
-            vq[i] = c_v * dq[i] - vq[i]
-            q[i] += dq[i]
-        y1, y2 = y1n, y2n
-        Y, vY, t = Y1, vY_new, t + dt
-        steps += 1
-        for f in range(6):
-            Fs[0, f] = Fs[1, f]
-        for f in range(6):
-            for k in range(10):
-                V[0, f, k] = V[1, f, k]
-        e0 = e1
-        kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
-        # the midpoint rule leaves the node velocities off the velocity constraint by an
-        # alternating O(dt^2) error (the state stays second-order accurate and the energy
-        # exact); it is measured here and removed only where the kinematics change
-        J1Y, J2Y, j0, j1, j4, i3, i4 = jacobian(Fs, 0, alpha, beta, Rbar, so)
-        # J_q vq from the fields of vq at the contact point (row 2 of Fs is free until the
-        # next Newton iteration): the Jacobian's rows are combinations of those fields
-        fields(V, 0, e0, el_dofs, vq2, 0, Fs, 2)
-        r1 = vy1 - J1Y * vY - (j0 * Fs[2, 0] + j1 * Fs[2, 1] + j4 * Fs[2, 4])
-        r2 = vy2 - J2Y * vY - (i3 * Fs[2, 3] + i4 * Fs[2, 4])
-        drift = max(abs(r1), abs(r2))
-        if landing:
-            # at a span end, first make the velocities consistent with the kinematics they
-            # leave; this O(dt^2) correction is numerical, not booked: energy_residual shows it
-            Jw[:, lo:hi] = 0.0
-            combine(Jw, 0, V, 0, e0, el_dofs, j0, j1, j4, i3, i4)
-            vY, vy1, vy2, loss, drive = project_velocities(
-                vY, vq, vy1, vy2, J1Y, J2Y, Jw[0], Jw[1], prescribed, v0, M, Iy, M_band, LM, lo,
-                hi, rq, U1, U2, fYw, Z1w, Z2w, wfw, zw, dvw)
-            Numdiss += loss
-            Wnum += drive
-            kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
-        KB, UB = 0.5 * kb2, 0.5 * ub2
-
-        fc2 = -lam2
-        if F2 != 0.0 and is_wheel and fc2 / F2 < 0.0 and not lost:
-            lost = True
-            lost_at = Y - 0.5 * dY
-        if nrow >= hist.shape[0]:  # (a call that returns the array costs reference counts)
-            hist = _grow(hist, nrow)
-        nrow += 1
-        _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
-                KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1, y2, drift)
-        r = nrow - 1
-        hist[r, H_FC1] = -lam1
-        hist[r, H_FC2] = fc2
-        hist[r, H_VMID] = v_mid
-        hist[r, H_P] = P if prescribed else np.nan
-        hist[r, H_ITER] = it
-        hist[r, H_NUMDISS] = Numdiss
-        min_u2 = min(min_u2, _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, Fs[0, 3], s,
-                                             el_lo, el_hi))
-        if not (np.isfinite(Y) and np.isfinite(vY) and np.isfinite(KB + UB)):
-            status = DIVERGED
-            fail_t = t
-            break
-        if lost and stop_on_loss:
-            status = CONTACT_LOST
-            break
-        if not prescribed and vY <= 0.0:
-            status = STALLED
-            break
-
-        if landing:
-            # change of span: a perfectly plastic impact onto the next kinematics
-            span_speed[s] = vY
-            s_new = s + 1
-            if s_new < n_spans and span_dofs[s_new, 0] != lo:
-                # a chain: the span just left vibrates on its own from now on
-                KBF += KB
-                UBF += UB
-                lo, hi = span_dofs[s_new, 0], span_dofs[s_new, 1]
-                mid = span_split[s_new]
-                p_tail = tail_bandwidth(M_band, K_band, mid, hi)
-                el_lo, el_hi = _block_elements(span_dofs, s_new, n, n_el, el_dofs.shape[0])
-                band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
-            e0 = point_basis(Y, s_new, span_start, h, n_el, n_spans, table, V, 0)
-            fields(V, 0, e0, el_dofs, q2, 0, Fs, 0)
-            J1Y, J2Y, j0, j1, j4, i3, i4 = jacobian(Fs, 0, alpha, beta, Rbar, so)
-            Jw[:, lo:hi] = 0.0
-            combine(Jw, 0, V, 0, e0, el_dofs, j0, j1, j4, i3, i4)
-            vY, vy1, vy2, carnot, drive = project_velocities(
-                vY, vq, vy1, vy2, J1Y, J2Y, Jw[0], Jw[1], prescribed, v0, M, Iy, M_band, LM, lo,
-                hi, rq, U1, U2, fYw, Z1w, Z2w, wfw, zw, dvw)
-            Wimp += drive
-            Impact += carnot
-            span_impact[s] = carnot
-            if spe > 0.0 and s_new < n_spans:
-                dt_nom = span_step(h[s_new], vY, spe, dt_ax, dt_nom)
-            g1, g2 = contact_position(Fs, 0, alpha, beta, Rbar, so)
-            y1n, y2n = Y + g1, Rbar + g2
-            jump = F1 * (y1n - y1) + F2 * (y2n - y2)
-            Wjump += jump
-            Wext += jump
+            # accept the step: the structure's increment on its whole block
+            for i in range(U(lo), U(hi)):
+                dq[i] = dfree[i]
+            for a in range(nD):
+                ga = wk[W_GL, a]
+                if ga != 0.0:
+                    for i in range(U(lo), U(hi)):
+                        dq[i] -= ga * Wt[c, a, i]
+            Y1 = Y + dY
+            g1, g2 = contact_position(Fs, 1, alpha, beta, Rbar, so)
+            y1n, y2n = Y1 + g1, Rbar + g2
+            vy1 = 2.0 * (y1n - y1) / dt - vy1
+            vy2 = 2.0 * (y2n - y2) / dt - vy2
+            vY_new = v0 if prescribed else 2.0 * dY / dt - vY
+            v_mid = dY / dt  # midpoint velocity; Yddot at the nodes is formed from it
+            P = 0.0
+            if prescribed:
+                P = G1Y * lam1 + G2Y * lam2 - TR
+                Wdrv += P * dY
+            if damped:
+                Diss += (a0 * band_quadratic(M_band, dq, lo, hi)
+                         + a1 * band_quadratic(K_band, dq, lo, hi)) / dt
+            Wext += F1 * (y1n - y1) + F2 * (y2n - y2) + TR * dY
+            c_v = 2.0 / dt
+            for i in range(U(lo), U(hi)):
+                vq[i] = c_v * dq[i] - vq[i]
+                q[i] += dq[i]
             y1, y2 = y1n, y2n
+            Y, vY, t = Y1, vY_new, t + dt
+            steps += 1
+            for f in range(6):
+                Fs[0, f] = Fs[1, f]
+            for f in range(6):
+                for k in range(10):
+                    V[0, f, k] = V[1, f, k]
+            e0 = e1
             kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
+            # the velocities' O(dt^2) distance from the velocity constraint (constraint_drift)
+            drift = constraint_drift(V, Fs, e0, el_dofs, vq2, vY, vy1, vy2, alpha, beta, Rbar, so)
+            if landing:
+                # at a span end, first make the velocities consistent with the kinematics they
+                # leave; this O(dt^2) correction is numerical, not booked: energy_residual shows it
+                vY, vy1, vy2, loss, drive = _project(vY, vq, vy1, vy2, Fs, V, e0, el_dofs, veh,
+                                                     prescribed, v0, M_band, LM, lo, hi, pw)
+                Numdiss += loss
+                Wnum += drive
+                kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
             KB, UB = 0.5 * kb2, 0.5 * ub2
-            e_struct = KB + UB + KBF + UBF
-            span_energy[s] = e_struct
-            s = s_new
-            if nrow >= hist.shape[0]:
-                hist = _grow(hist, nrow)
+
+            fc2 = -lam2
+            if F2 != 0.0 and is_wheel and fc2 / F2 < 0.0 and not lost:
+                lost = True
+                lost_at = Y - 0.5 * dY
             nrow += 1
-            _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1,
-                    vy2, KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1,
-                    y2, 0.0)
-            hist[nrow - 1, H_NUMDISS] = Numdiss
-            leave_row[s - 1] = nrow - 1
-            W_ok = False
-            if s == n_spans:
-                status = EXITED
-                info[I_EXIT_SPEED] = span_speed[n_spans - 1]
-                info[I_E_STRUCT] = e_struct
+            _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
+                    KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1, y2, drift)
+            r = nrow - 1
+            hist[r, H_FC1] = -lam1
+            hist[r, H_FC2] = fc2
+            hist[r, H_VMID] = v_mid
+            hist[r, H_P] = P if prescribed else np.nan
+            hist[r, H_ITER] = it
+            hist[r, H_NUMDISS] = Numdiss
+            min_u2 = min(min_u2, _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, Fs[0, 3], s,
+                                                 el_lo, el_hi))
+            if not (np.isfinite(Y) and np.isfinite(vY) and np.isfinite(KB + UB)):
+                status = DIVERGED
+                fail_t = t
+                break
+            if lost and stop_on_loss:
+                status = CONTACT_LOST
+                break
+            if not prescribed and vY <= 0.0:
+                status = STALLED
+                break
+
+            if landing:
+                # change of span: a perfectly plastic impact onto the next kinematics
+                span_speed[s] = vY
+                s_new = s + 1
+                if s_new < n_spans and span_dofs[s_new, 0] != lo:
+                    # a chain: the span just left vibrates on its own from now on
+                    KBF += KB
+                    UBF += UB
+                    lo, hi = span_dofs[s_new, 0], span_dofs[s_new, 1]
+                    mid = span_split[s_new]
+                    p_tail = tail_bandwidth(M_band, K_band, mid, hi)
+                    el_lo, el_hi = _block_elements(span_dofs, s_new, n, n_el, el_dofs.shape[0])
+                    band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
+                e0 = point_basis(Y, s_new, span_start, h, n_el, n_spans, table, V, 0)
+                fields(V, 0, e0, el_dofs, q2, 0, Fs, 0)
+                vY, vy1, vy2, carnot, drive = _project(vY, vq, vy1, vy2, Fs, V, e0, el_dofs, veh,
+                                                       prescribed, v0, M_band, LM, lo, hi, pw)
+                Wimp += drive
+                Impact += carnot
+                span_impact[s] = carnot
+                if spe > 0.0 and s_new < n_spans:
+                    dt_nom = span_step(h[s_new], vY, spe, dt_ax, dt_nom)
+                g1, g2 = contact_position(Fs, 0, alpha, beta, Rbar, so)
+                y1n, y2n = Y + g1, Rbar + g2
+                jump = F1 * (y1n - y1) + F2 * (y2n - y2)
+                Wjump += jump
+                Wext += jump
+                y1, y2 = y1n, y2n
+                kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
+                KB, UB = 0.5 * kb2, 0.5 * ub2
+                e_struct = KB + UB + KBF + UBF
+                span_energy[s] = e_struct
+                s = s_new
+                nrow += 1
+                _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1,
+                        vy2, KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1,
+                        y2, 0.0)
+                hist[nrow - 1, H_NUMDISS] = Numdiss
+                leave_row[s - 1] = nrow - 1
+                W_ok = False
+                if s == n_spans:
+                    status = EXITED
+                    info[I_EXIT_SPEED] = span_speed[n_spans - 1]
+                    info[I_E_STRUCT] = e_struct
 
     info[I_STATUS] = status
     info[I_NROWS] = nrow
@@ -403,6 +376,20 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
     info[I_MIN_U2] = min_u2
     info[I_FAIL_T] = fail_t
     return hist, info, span_speed, span_energy, span_min_u2, span_impact, leave_row, q, vq
+
+
+@jit
+def _project(vY, vq, vy1, vy2, Fs, V, e, el_dofs, veh, prescribed, v0, M_band, LM, lo, hi, pw):
+    """:func:`vsi.core.step.project_velocities` onto the kinematics at the contact point of
+    ``Fs[0]``, ``V[0]`` (element ``e``); ``pw``: 11 work rows. Returns ``(vY, vy1, vy2, loss,
+    drive)``."""
+    J1Y, J2Y, j0, j1, j4, i3, i4 = jacobian(Fs, 0, veh[V_ALPHA], veh[V_BETA], veh[V_RBAR],
+                                            veh[V_SO])
+    pw[0:2, lo:hi] = 0.0
+    combine(pw, 0, V, 0, e, el_dofs, j0, j1, j4, i3, i4)
+    return project_velocities(vY, vq, vy1, vy2, J1Y, J2Y, pw[0], pw[1], prescribed, v0,
+                              veh[V_M], veh[V_IY], M_band, LM, lo, hi, pw[2], pw[3], pw[4],
+                              pw[5], pw[6], pw[7], pw[8], pw[9], pw[10])
 
 
 @jit
@@ -425,11 +412,11 @@ def _block_elements(span_dofs, s, n, n_el, n_elements):
 
 
 @jit
-def _grow(hist, nrow):
-    # the history with room for a row more: the buffer doubled when full
-    if nrow < hist.shape[0]:
+def _grow(hist, nrow, rows):
+    # the history with room for ``rows`` rows after its first ``nrow``: doubled when short
+    if nrow + rows <= hist.shape[0]:
         return hist
-    new = np.empty((2 * hist.shape[0], hist.shape[1]))
+    new = np.empty((max(2 * hist.shape[0], nrow + rows), hist.shape[1]))
     new[:nrow] = hist[:nrow]
     return new
 
@@ -496,4 +483,5 @@ def _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, u2_contact, s, el_lo, e
         low = min(low, w)
     if 0 <= s < span_min_u2.shape[0] and u2_contact < span_min_u2[s]:
         span_min_u2[s] = u2_contact
+    hold(q, el_dofs, Hmid, span_min_u2)
     return min(low, u2_contact)

@@ -12,18 +12,17 @@ a *discrete derivative* ``G`` between two states with ``G (x1 - x0) = phi(x1) - 
 exactly (a secant in ``Y``, midpoint averages in ``q``, the product rule
 ``d(AB) = A_bar dB + B_bar dA``), which makes the time integrator conserve energy exactly.
 
-Layout, chosen for the time step's inner loop (every array handed to a jitted function
-costs two atomic reference-count updates, so the hot path passes few of them): the shape
-function values of the two ends of a step live in one array ``V[iv, f, k]`` (``iv`` 0: start,
-1: end; local DOF ``k``: six quintic, then four cubic), field values in rows of ``Fs[j, f]``,
-and vectors in rows of 2-D arrays. The Jacobian and the discrete derivative are returned as
+Layout, chosen for the time step's inner loop (few arrays; on reference counts see
+:mod:`vsi.core._jit`): the shape function values of the two ends of a step live in one
+array ``V[iv, f, k]`` (``iv`` 0: start, 1: end; local DOF ``k``: six quintic, then four
+cubic), field values in rows of ``Fs[j, f]``, and vectors in rows of 2-D arrays. The Jacobian and the discrete derivative are returned as
 scalar coefficients of the field rows, ``J1q = sum_f cJ1[f] a_f``, which :func:`combine` turns
 into vectors.
 """
 
 import numpy as np
 
-from ._jit import jit, jit_inline
+from ._jit import hold, jit_inline
 
 
 @jit_inline
@@ -41,7 +40,7 @@ def locate(Y, s, span_start, h, n_el, n_spans):
     return s * n_el + j, xi
 
 
-@jit
+@jit_inline
 def point_basis(Y, s, span_start, h, n_el, n_spans, table, V, iv):
     """Fill ``V[iv, f, k]`` with field ``f`` of local DOF ``k`` at ``Y``.
 
@@ -55,20 +54,21 @@ def point_basis(Y, s, span_start, h, n_el, n_spans, table, V, iv):
         for f in range(6):
             for k in range(10):
                 V[iv, f, k] = 0.0
-        return e
-    x2 = xi * xi
-    x3 = x2 * xi
-    x4 = x3 * xi
-    x5 = x4 * xi
-    for f in range(3):
-        for k in range(6, 10):
-            V[iv, f, k] = (table[s, f, k, 0] + table[s, f, k, 1] * xi
-                           + table[s, f, k, 2] * x2 + table[s, f, k, 3] * x3)
-    for f in range(3, 6):
-        for k in range(6):
-            V[iv, f, k] = (table[s, f, k, 0] + table[s, f, k, 1] * xi
-                           + table[s, f, k, 2] * x2 + table[s, f, k, 3] * x3
-                           + table[s, f, k, 4] * x4 + table[s, f, k, 5] * x5)
+    else:
+        x2 = xi * xi
+        x3 = x2 * xi
+        x4 = x3 * xi
+        x5 = x4 * xi
+        for f in range(3):
+            for k in range(6, 10):
+                V[iv, f, k] = (table[s, f, k, 0] + table[s, f, k, 1] * xi
+                               + table[s, f, k, 2] * x2 + table[s, f, k, 3] * x3)
+        for f in range(3, 6):
+            for k in range(6):
+                V[iv, f, k] = (table[s, f, k, 0] + table[s, f, k, 1] * xi
+                               + table[s, f, k, 2] * x2 + table[s, f, k, 3] * x3
+                               + table[s, f, k, 4] * x4 + table[s, f, k, 5] * x5)
+    hold(span_start, h, table, V)
     return e
 
 

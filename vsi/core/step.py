@@ -17,16 +17,18 @@ Sec. 3).
 
 import numpy as np
 
-from ._jit import jit, jit_inline
+from ._jit import hold, jit
 from .banded import U, band_matvec, band_solve_split, bordered_solve
 from .kinematics import combine, contact_position, discrete_derivative, fields, jacobian, point_basis
+from .layout import (O_MAXIT, O_PRESCRIBED, O_QSCALE, O_TOL, O_V0, O_YSCALE, V_ALPHA, V_BETA,
+                     V_F1, V_F2, V_IY, V_M, V_RBAR, V_SO, V_TR)
 
 
 @jit
-def neighbourhood(e_lo, n_loc, el_dofs, Dg, el_loc):
-    """Collect the DOFs of elements ``e_lo .. e_lo + n_loc - 1`` into ``Dg`` (global indices,
-    in order of appearance); ``el_loc[j, k]`` is the position in ``Dg`` of local DOF ``k`` of
-    element ``e_lo + j`` (``-1`` where fixed). Returns ``|D|``."""
+def neighbourhood(e_lo, n_loc, el_dofs, Dg, c, el_loc):
+    """Collect the DOFs of elements ``e_lo .. e_lo + n_loc - 1`` into ``Dg[c]`` (global
+    indices, in order of appearance); ``el_loc[j, k]`` is the position in ``Dg[c]`` of local
+    DOF ``k`` of element ``e_lo + j`` (``-1`` where fixed). Returns ``|D|``."""
     nD = 0
     for j in range(n_loc):
         for k in range(10):
@@ -36,42 +38,48 @@ def neighbourhood(e_lo, n_loc, el_dofs, Dg, el_loc):
                 continue
             pos = -1
             for a in range(nD):
-                if Dg[a] == g:
+                if Dg[c, a] == g:
                     pos = a
                     break
             if pos < 0:
-                Dg[nD] = g
+                Dg[c, nD] = g
                 pos = nD
                 nD += 1
             el_loc[j, k] = pos
+    hold(el_dofs, Dg, el_loc)
     return nD
 
 
 @jit
-def inverse_columns(LA, lo, mid, hi, Dg, nD, Dg_old, nD_old, reuse, W_old, Wt, WDD, unit):
-    """Rows ``Wt[a] = A^{-1} e_{Dg[a]}`` on the block ``[lo, hi)`` (split at ``mid``,
-    :func:`vsi.core.banded.band_solve_split`) and ``WDD = Wt[:, Dg]``.
+def inverse_columns(LA, lo, mid, hi, Dg, c, nD, nD_old, reuse, Wt, WDD, unit):
+    """Rows ``Wt[c, a] = A^{-1} e_{Dg[c, a]}`` on the block ``[lo, hi)`` (split at ``mid``,
+    :func:`vsi.core.banded.band_solve_split`) and ``WDD = Wt[c][:, Dg[c]]``.
 
-    With ``reuse`` (same ``A``), rows of DOFs already in ``Dg_old`` are copied from ``W_old``
-    instead of solved again (the contact moving on by one element keeps two thirds of them).
+    ``Dg`` and ``Wt`` are double buffers: ``1 - c`` holds the previous neighbourhood. With
+    ``reuse`` (same ``A``), rows of DOFs already in it are copied instead of solved again (the
+    contact moving on by one element keeps two thirds of them).
     """
+    o = 1 - c
     for a in range(nD):
         src = -1
         if reuse:
             for b in range(nD_old):
-                if Dg_old[b] == Dg[a]:
+                if Dg[o, b] == Dg[c, a]:
                     src = b
                     break
         if src >= 0:
-            Wt[a, lo:hi] = W_old[src, lo:hi]
+            for i in range(U(lo), U(hi)):
+                Wt[c, a, i] = Wt[o, src, i]
         else:
-            unit[lo:hi] = 0.0
-            unit[Dg[a]] = 1.0
+            for i in range(U(lo), U(hi)):
+                unit[i] = 0.0
+            unit[Dg[c, a]] = 1.0
             band_solve_split(LA, unit, unit, lo, mid, hi)
-            Wt[a, lo:hi] = unit[lo:hi]
+            for i in range(U(lo), U(hi)):
+                Wt[c, a, i] = unit[i]
     for a in range(nD):
         for b in range(nD):
-            WDD[a, b] = Wt[a, Dg[b]]
+            WDD[a, b] = Wt[c, a, Dg[c, b]]
 
 
 # rows of the work array ``wk`` of newton_step (vectors on the neighbourhood D)
@@ -80,9 +88,8 @@ def inverse_columns(LA, lo, mid, hi, Dg, nD, Dg_old, nD_old, reuse, W_old, Wt, W
 
 
 @jit
-def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, h, n_el,
-                n_spans, table, V, Fs, e_lo, n_loc, el_loc, nD, wk, WDD, M, Iy, TR, Rbar, F1,
-                F2, alpha, beta, so, tol, max_it, q_scale, Y_scale):
+def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, span_start, h, n_el, n_spans, table, V,
+                Fs, e_lo, n_loc, el_loc, nD, wk, WDD, veh, opt):
     """Newton iterations of one step from ``(Y, vY, y, vy)`` and the structure's state on
     ``D`` (rows ``W_QD``, ``W_VQD`` of ``wk``; ``W_DFD``: ``(A^{-1} bn)[D]``).
 
@@ -97,8 +104,14 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, 
     small force on ``D`` (a mismatch of positions would be weighted by the whole contact force
     in the energy). Converged when the last corrections of ``dY`` and ``p`` are below ``tol``
     times their scales. Returns ``(converged, iterations, e1, dY, lam1, lam2, G1Y, G2Y)``;
-    ``e1`` is ``-1`` if the contact point left the elements of ``D``.
+    ``e1`` is ``-1`` if the contact point left the elements of ``D``. ``veh``, ``opt``: the
+    vehicle and the solver options (:mod:`vsi.core.layout`).
     """
+    M, Iy, TR, Rbar = veh[V_M], veh[V_IY], veh[V_TR], veh[V_RBAR]
+    F1, F2, alpha, beta, so = veh[V_F1], veh[V_F2], veh[V_ALPHA], veh[V_BETA], veh[V_SO]
+    prescribed, v0 = opt[O_PRESCRIBED] > 0.5, opt[O_V0]
+    tol, max_it = opt[O_TOL], int(opt[O_MAXIT])
+    q_scale, Y_scale = opt[O_QSCALE], opt[O_YSCALE]
     k = 2.0 * M / dt**2
     kI = 2.0 * Iy / dt**2
     dY = v0 * dt if prescribed else vY * dt
@@ -117,7 +130,8 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, 
         e1 = point_basis(Y1, s, span_start, h, n_el, n_spans, table, V, 1)
         e1l = e1 - e_lo
         if e1 < 0 or e1l < 0 or e1l >= n_loc:
-            return False, it, -1, dY, lam1, lam2, G1Y, G2Y
+            conv, e1 = False, -1
+            break
         for a in range(U(nD)):
             wk[W_Q1, a] = wk[W_QD, a] + wk[W_P, a]
             wk[W_QB, a] = wk[W_QD, a] + 0.5 * wk[W_P, a]
@@ -186,9 +200,11 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, 
             G2 = _dot(wk, W_J2, W_Z1, nD)
             G3 = 1.0 + _dot(wk, W_J2, W_Z2, nD)
             Gdet = G0 * G3 - G1 * G2
-            _woodbury(wk, W_WF, G0, G1, G2, G3, Gdet, nD)
+            s1, s2 = _woodbury(wk, W_WF, G0, G1, G2, G3, Gdet, nD)
+            _axpy2(wk, W_WF, W_Z1, s1, W_Z2, s2, nD)
             S = aY - _dot(wk, W_EY, W_WF, nD)
-        _woodbury(wk, W_RP, G0, G1, G2, G3, Gdet, nD)
+        s1, s2 = _woodbury(wk, W_RP, G0, G1, G2, G3, Gdet, nD)
+        _axpy2(wk, W_RP, W_Z1, s1, W_Z2, s2, nD)
         dYc = 0.0
         if not prescribed:
             dYc = (-rY - _dot(wk, W_EY, W_RP, nD)) / S
@@ -208,12 +224,18 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, prescribed, v0, span_start, 
         dY += dYc
         it += 1
         if not (np.isfinite(dYc) and np.isfinite(zmax)):
-            return False, it, e1, dY, lam1, lam2, G1Y, G2Y
+            conv = False
+            break
         conv = abs(dYc) <= tol * Y_scale and zmax <= tol * q_scale
+    # one exit, where every array argument is last used (vsi.core._jit.hold)
+    hold(span_start, h, table, V, Fs, el_loc, wk, WDD)
     return conv, it, e1, dY, lam1, lam2, G1Y, G2Y
 
 
-@jit_inline
+# Small helpers of newton_step on rows of ``wk``: plain ``jit``, because LLVM inlines them
+# as they are, while numba's inliner would copy ``wk`` into a new variable whose reference
+# count, taken around the helper's loop, is not pruned (vsi.core._jit)
+@jit
 def _dot(wk, r1, r2, n):
     s = 0.0
     for i in range(U(n)):
@@ -221,15 +243,40 @@ def _dot(wk, r1, r2, n):
     return s
 
 
-@jit_inline
+@jit
 def _woodbury(wk, r, G0, G1, G2, G3, Gdet, n):
-    # row r <- (I + Z1 J1^T + Z2 J2^T)^{-1} row r, with G = I + V^T Z (2 x 2, determinant Gdet)
-    r1 = _dot(wk, W_J1, r, n)
-    r2 = _dot(wk, W_J2, r, n)
-    s1 = (G3 * r1 - G1 * r2) / Gdet
-    s2 = (-G2 * r1 + G0 * r2) / Gdet
+    # (s1, s2) with (I + Z1 J1^T + Z2 J2^T)^{-1} row r = row r - s1 Z1 - s2 Z2, where
+    # G = I + V^T Z (2 x 2, determinant Gdet); applied by _axpy2
+    r1 = r2 = 0.0
     for i in range(U(n)):
-        wk[r, i] -= wk[W_Z1, i] * s1 + wk[W_Z2, i] * s2
+        r1 += wk[W_J1, i] * wk[r, i]
+        r2 += wk[W_J2, i] * wk[r, i]
+    return (G3 * r1 - G1 * r2) / Gdet, (-G2 * r1 + G0 * r2) / Gdet
+
+
+@jit
+def _axpy2(wk, r, r1, s1, r2, s2, n):
+    # row r <- row r - s1 row r1 - s2 row r2
+    for i in range(U(n)):
+        wk[r, i] -= wk[r1, i] * s1 + wk[r2, i] * s2
+
+
+@jit
+def constraint_drift(V, Fs, e, dofs, vq2, vY, vy1, vy2, alpha, beta, Rbar, so):
+    """``max |ydot - J(x) xdot|`` at the state of ``Fs[0]``, ``V[0]`` (element ``e``).
+
+    The midpoint rule leaves the node velocities off the velocity constraint by an
+    alternating ``O(dt^2)`` error (the state stays second-order accurate and the energy
+    exact); it is measured here and removed only where the kinematics change. ``J_q vq``
+    comes from the fields of ``vq2[0]`` at the contact point (row 2 of ``Fs`` is free until
+    the next Newton iteration): the Jacobian's rows are combinations of those fields.
+    """
+    J1Y, J2Y, j0, j1, j4, i3, i4 = jacobian(Fs, 0, alpha, beta, Rbar, so)
+    fields(V, 0, e, dofs, vq2, 0, Fs, 2)
+    r1 = vy1 - J1Y * vY - (j0 * Fs[2, 0] + j1 * Fs[2, 1] + j4 * Fs[2, 4])
+    r2 = vy2 - J2Y * vY - (i3 * Fs[2, 3] + i4 * Fs[2, 4])
+    hold(V, Fs, dofs, vq2)
+    return max(abs(r1), abs(r2))
 
 
 @jit
