@@ -43,7 +43,7 @@ number of spans:
 
 import numpy as np
 
-from ._jit import jit
+from ._jit import hold, jit, jit_inline
 from .banded import U, band_matvec
 from .integrator import H_DISS, H_KB, H_KBF, H_MID, H_T, H_UB, H_UBF
 
@@ -407,9 +407,10 @@ def _advance_rows(x, v, w2, n, a0, a1, hist, run_end, r0, r1, pow_dt, pow2):
                           pow2[m, b, 2] * xm + pow2[m, b, 3] * vm)
                 kk -= 1 << b
             x[m], v[m] = xm, vm
+    hold(x, v, w2, hist, run_end, pow_dt, pow2)  # no reference counts per call (vsi.core._jit)
 
 
-@jit
+@jit_inline
 def _binary_powers(dt, w2, n, a0, a1, pow2):
     """``pow2[m, b] = T_m^(2^b)`` (entries ``T11, T12, T21, T22``) for modes ``m < n``."""
     for m in range(n):
