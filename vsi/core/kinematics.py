@@ -61,13 +61,13 @@ def point_basis(Y, s, span_start, h, n_el, n_spans, table, V, iv):
         x5 = x4 * xi
         for f in range(3):
             for k in range(6, 10):
-                V[iv, f, k] = (table[s, f, k, 0] + table[s, f, k, 1] * xi
-                               + table[s, f, k, 2] * x2 + table[s, f, k, 3] * x3)
+                V[iv, f, k] = (table[s, f, 0, k] + table[s, f, 1, k] * xi
+                               + table[s, f, 2, k] * x2 + table[s, f, 3, k] * x3)
         for f in range(3, 6):
             for k in range(6):
-                V[iv, f, k] = (table[s, f, k, 0] + table[s, f, k, 1] * xi
-                               + table[s, f, k, 2] * x2 + table[s, f, k, 3] * x3
-                               + table[s, f, k, 4] * x4 + table[s, f, k, 5] * x5)
+                V[iv, f, k] = (table[s, f, 0, k] + table[s, f, 1, k] * xi
+                               + table[s, f, 2, k] * x2 + table[s, f, 3, k] * x3
+                               + table[s, f, 4, k] * x4 + table[s, f, 5, k] * x5)
     hold(span_start, h, table, V)
     return e
 

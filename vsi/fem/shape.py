@@ -60,17 +60,18 @@ CUBIC_TABLE = derivative_table(CUBIC)
 
 
 def contact_table(h: np.ndarray) -> np.ndarray:
-    """Coefficients of the contact fields per span, shape ``(n_spans, 6, 10, 6)``.
+    """Coefficients of the contact fields per span, shape ``(n_spans, 6, 6, 10)``.
 
-    ``table[s, f, k, p]`` is the coefficient of ``xi**p`` in field ``f`` (``u1, u1_S, u1_SS,
+    ``table[s, f, p, k]`` is the coefficient of ``xi**p`` in field ``f`` (``u1, u1_S, u1_SS,
     u2, u2_S, u2_SS``) of local DOF ``k`` (six quintic, then four cubic) on an element of
     length ``h[s]``, the ``h``-scaling included, so that the time loop evaluates the fields
-    at a point with one polynomial per entry (``vsi.core.kinematics.point_basis``).
+    at a point with one polynomial per entry (``vsi.core.kinematics.point_basis``; the DOFs
+    last, so that it runs over them in vector registers).
     """
     h = np.asarray(h, dtype=float)
-    table = np.zeros((len(h), 6, 10, 6))
+    table = np.zeros((len(h), 6, 6, 10))
     for s, hs in enumerate(h):
         for d in range(3):
-            table[s, 3 + d, :6, :] = QUINTIC_TABLE[d] * hs ** (QUINTIC_SCALE - d)[:, None]
-            table[s, d, 6:, :4] = CUBIC_TABLE[d] * hs ** (CUBIC_SCALE - d)[:, None]
+            table[s, 3 + d, :, :6] = (QUINTIC_TABLE[d] * hs ** (QUINTIC_SCALE - d)[:, None]).T
+            table[s, d, :4, 6:] = (CUBIC_TABLE[d] * hs ** (CUBIC_SCALE - d)[:, None]).T
     return table
