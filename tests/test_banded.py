@@ -24,12 +24,18 @@ def random_band(rng, p, n):
     band[0] = 2.0 * (p + 1) + rng.uniform(0.0, 1.0, n)  # diagonally dominant
     for d in range(1, p + 1):
         band[d, n - d:] = 0.0  # entries past the matrix's last row
+    return band, dense_of(band)
+
+
+def dense_of(band):
+    """The symmetric dense matrix of a lower-band array ``(p + 1, n)``."""
+    p1, n = band.shape
     dense = np.zeros((n, n))
-    for d in range(p + 1):
+    for d in range(p1):
         idx = np.arange(n - d)
         dense[idx + d, idx] = band[d, :n - d]
         dense[idx, idx + d] = band[d, :n - d]
-    return band, dense
+    return dense
 
 
 def block_dense(dense, lo, hi):
@@ -119,23 +125,18 @@ def test_split_solve_is_the_solve_of_two_uncoupled_blocks(p, n, lo, mid, hi):
     band_solve(L, b, x1, lo, hi)
     band_solve_split(L, b, x2, lo, mid, hi)
     np.testing.assert_array_equal(x2, x1)
-    A = np.zeros((n, n))
-    for d in range(p + 1):
-        idx = np.arange(n - d)
-        A[idx + d, idx] = band[d, :n - d]
-        A[idx, idx + d] = band[d, :n - d]
-    np.testing.assert_allclose(x2[lo:hi], np.linalg.solve(A[lo:hi, lo:hi], b[lo:hi]),
-                               rtol=1e-12, atol=1e-14)
+    A = block_dense(dense_of(band), lo, hi)  # of the band as edited
+    np.testing.assert_allclose(x2[lo:hi], np.linalg.solve(A, b[lo:hi]), rtol=1e-12, atol=1e-14)
 
 
 @pytest.mark.parametrize("lo, mid, hi", [(0, 49, 82), (10, 40, 70), (0, 78, 82)])
 def test_pair_product_skips_the_empty_diagonals_of_the_second_block(lo, mid, hi):
     """A band whose second block (from ``mid``) has half-bandwidth 3 and no entries to the
     first: the product restricted to the first block's diagonals beyond 3 is the dense one,
-    and tail_bandwidth finds the 3."""
+    the same bits as the full sweep, and tail_bandwidth finds the 3."""
     rng = np.random.default_rng(mid)
     n, p = 90, 5
-    bands = []
+    bands, denses = [], []
     for _ in range(2):
         band, _ = random_band(rng, p, n)
         for d in range(1, p + 1):
@@ -143,12 +144,15 @@ def test_pair_product_skips_the_empty_diagonals_of_the_second_block(lo, mid, hi)
                 if (j < mid <= j + d) or (j >= mid and d > 3):
                     band[d, j] = 0.0
         bands.append(band)
+        denses.append(block_dense(dense_of(band), lo, hi))  # of the band as edited
     A, B = bands
     assert tail_bandwidth(A, B, mid, hi) == 3
     x, y = rng.normal(size=n), rng.normal(size=n)
     Ax1, By1, Ax2, By2 = (np.zeros(n) for _ in range(4))
     e1 = band_pair_matvec(A, B, x, y, Ax1, By1, lo, hi)
     e2 = band_pair_matvec(A, B, x, y, Ax2, By2, lo, hi, mid, 3)
+    np.testing.assert_allclose(Ax2[lo:hi], denses[0] @ x[lo:hi], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(By2[lo:hi], denses[1] @ y[lo:hi], rtol=1e-12, atol=1e-12)
     np.testing.assert_array_equal(Ax2[lo:hi], Ax1[lo:hi])
     np.testing.assert_array_equal(By2[lo:hi], By1[lo:hi])
     assert e2 == e1

@@ -131,14 +131,9 @@ def band_solve(L, b, x, lo, hi):
     latency sets the cost. At half-bandwidth 5 (the guideway's, :mod:`vsi.fem.assembly`)
     the last five solved entries are kept in registers and the newest is subtracted last,
     which leaves one multiply-add and one multiply on the chain per row (2.5 times faster
-    than the general loop below).
+    than the general loop below). Inlined (``jit_inline``) and held to one exit, so that a
+    caller stays free of calls and reference counts (:mod:`vsi.core._jit`).
     """
-    _solve(L, b, x, lo, hi)
-
-
-@jit_inline
-def _solve(L, b, x, lo, hi):
-    # band_solve, inlined where a caller must stay free of calls (vsi.core._jit.hold)
     if L.shape[0] == 6 and hi - lo > 5:
         _solve_p5(L, b, x, U(lo), U(hi))
     else:
@@ -237,7 +232,7 @@ def band_solve_split(L, b, x, lo, mid, hi):
     whole block when either part is five rows or fewer or the half-bandwidth is not 5.
     """
     if L.shape[0] != 6 or mid - lo <= 5 or hi - mid <= 5:
-        _solve(L, b, x, lo, hi)
+        band_solve(L, b, x, lo, hi)
     else:
         one, two, three, four, five = U(1), U(2), U(3), U(4), U(5)
         ulo, umid, uhi = U(lo), U(mid), U(hi)

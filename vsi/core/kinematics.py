@@ -15,9 +15,9 @@ exactly (a secant in ``Y``, midpoint averages in ``q``, the product rule
 Layout, chosen for the time step's inner loop (few arrays; on reference counts see
 :mod:`vsi.core._jit`): the shape function values of the two ends of a step live in one
 array ``V[iv, f, k]`` (``iv`` 0: start, 1: end; local DOF ``k``: six quintic, then four
-cubic), field values in rows of ``Fs[j, f]``, and vectors in rows of 2-D arrays. The Jacobian and the discrete derivative are returned as
-scalar coefficients of the field rows, ``J1q = sum_f cJ1[f] a_f``, which :func:`combine` turns
-into vectors.
+cubic), field values in rows of ``Fs[j, f]``, and vectors in rows of 2-D arrays. The
+Jacobian and the discrete derivative are returned as scalar coefficients of the field rows,
+``J1q = sum_f cJ1[f] a_f``, which :func:`combine` turns into vectors.
 """
 
 import numpy as np

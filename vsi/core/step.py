@@ -246,7 +246,8 @@ def _dot(wk, r1, r2, n):
 @jit
 def _woodbury(wk, r, G0, G1, G2, G3, Gdet, n):
     # (s1, s2) with (I + Z1 J1^T + Z2 J2^T)^{-1} row r = row r - s1 Z1 - s2 Z2, where
-    # G = I + V^T Z (2 x 2, determinant Gdet); applied by _axpy2
+    # G = I + V^T Z (2 x 2, determinant Gdet); applied by _axpy2. Both dot products in one
+    # loop rather than two _dot calls: small enough for LLVM to inline it
     r1 = r2 = 0.0
     for i in range(U(n)):
         r1 += wk[W_J1, i] * wk[r, i]
