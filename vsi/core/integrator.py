@@ -31,14 +31,35 @@ vehicle is stepped (its DOF block ``span_dofs[s]``). The spans ahead are at rest
 behind keeps, in ``q`` and ``vq``, its state at the instant the vehicle left it, and its
 energy enters the ledger as that constant (columns ``H_KBF``, ``H_UBF``) until
 :mod:`vsi.core.free_spans` replaces it by the span's free vibration.
+
+The time loop, :func:`integrate`, gives each concern a function: the step matrix for a step
+size (:func:`_factor_step_matrix`); the step size and its landing on the span end
+(:mod:`vsi.core.landing`, shared with the train kernel); the structure's free response
+(:func:`_free_load`); the neighbourhood of the contact point and its block of ``A^-1``
+(:func:`_elements_in_reach`, :func:`_refresh_neighbourhood`, :func:`_state_on_neighbourhood`);
+the Newton attempts (:func:`vsi.core.step.newton_step`); the acceptance of a step
+(:func:`_advance_structure`, :func:`_advance_vehicle`, :func:`_end_becomes_start`); the
+checks after it (:func:`_contact_loss`, :func:`_status_after_step`); the history
+(:func:`_record`, :func:`_record_step`); the change of span (:func:`_next_block`,
+:func:`_change_span`) and the run's info vector (:func:`_finish_info`). The energy ledger's
+accumulators stay in the loop, as scalars, where each line is booked.
+
+The step's own concerns are ``jit_inline`` functions that call no compiled function, so that
+the loop compiles as if written in one piece: numba's inliner copies each array argument
+into a new variable, whose reference-count pair LLVM prunes only where no call intervenes
+(:mod:`vsi.core._jit`; :func:`hold` is inlined away). The compiled kernels of a step (the
+banded ones, ``newton_step``, ``_record``) are called from the loop itself. What runs only
+for a new step size, a new neighbourhood or a change of span is a plain ``jit`` function,
+whose reference counts are paid only then.
 """
 
 import numpy as np
 
-from ._jit import hold, jit
+from ._jit import hold, jit, jit_inline
 from .banded import (U, band_cholesky, band_pair_matvec, band_quadratic, band_solve_split,
                      tail_bandwidth)
 from .kinematics import combine, contact_position, fields, jacobian, point_basis
+from .landing import ACCEPT, MISSED, first_step, halve, land
 from .layout import (O_DT, O_DTAX, O_MAXSTEPS, O_PRESCRIBED, O_SPE, O_STOPLOSS, O_TMAX, O_V0,
                      O_YSCALE, V_ALPHA, V_BETA, V_F1, V_F2, V_IY, V_M, V_RBAR, V_SO, V_TR,
                      V_WHEEL)
@@ -131,7 +152,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
     c = 0
     el_loc = np.zeros((n_loc_max, 10), dtype=np.int64)
     WDD = np.zeros((maxD, maxD))
-    nD, nD_old, D_lo, D_n, W_ok = 0, 0, -1, 0, False
+    nD, D_lo, D_n, W_ok = 0, -1, 0, False
     wk = np.zeros((N_WORK, maxD))  # vectors on D (rows W_* of vsi.core.step)
 
     nrow = 0
@@ -156,14 +177,11 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
             if steps >= max_steps or t >= t_max - 1e-12 * dt_nom:
                 status = TIME_LIMIT
                 break
+            # the step: its size, aimed at the span end when it comes within reach
+            # (vsi.core.landing), then Newton attempts until one stands
             target = span_end[s]
-            dt = min(dt_nom, t_max - t)
             speed = v0 if prescribed else vY
-            # land exactly on the span end with a step of 0.5 to 1.5 nominal steps: a change of
-            # kinematics must sit on a step boundary, and a tiny step would amplify round-off
-            landing = Y + 1.5 * speed * dt >= target
-            if landing:
-                dt = min((target - Y) / speed, 1.5 * dt_nom) if speed > 0.0 else dt
+            dt, landing = first_step(Y, speed, dt_nom, t_max, t, target)
             ok = False
             wide = False
             halvings = 0
@@ -175,40 +193,22 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
             cause = FAIL_NEWTON  # unless a break below says otherwise
             for attempt in range(60):
                 if dt != dt_fact or lo != lo_fact:
-                    for d in range(M_band.shape[0]):
-                        for j in range(lo, hi):
-                            A_band[d, j] = ((2.0 / dt**2 + a0 / dt) * M_band[d, j]
-                                            + (0.5 + a1 / dt) * K_band[d, j])
-                    if not band_cholesky(A_band, LA, lo, hi):
+                    if not _factor_step_matrix(M_band, K_band, a0, a1, dt, A_band, LA, lo, hi):
                         cause = FAIL_NONFINITE
                         break
                     dt_fact, lo_fact = dt, lo
                     W_ok = False
-                # free response of the structure over the step, and the elements it may visit
-                c_v = 2.0 / dt
-                for i in range(U(lo), U(hi)):
-                    dfree[i] = c_v * Mv[i] - Kq[i]
+                # the structure's response over the step without the contact, and the
+                # elements the contact point may visit
+                _free_load(Mv, Kq, dt, dfree, lo, hi)
                 band_solve_split(LA, dfree, dfree, lo, mid, hi)
-                last = (s + 1) * n_el - 1
-                reach = int(1.5 * max(speed, 0.0) * dt / h[s]) + 2
-                n_loc = min(reach, n_loc_max, last - e0 + 1)
-                # a step that cannot reach the end of its element needs that element alone: D
-                # has 10 DOFs instead of 15, and Newton's O(|D|^2) work halves (if an iterate
-                # leaves it all the same, the step is retried on the wider D)
-                e_end = span_start[s] + (e0 - s * n_el + 1) * h[s]
-                if not wide and Y + 2.0 * max(speed, 0.0) * dt < e_end:
-                    n_loc = 1
+                n_loc = _elements_in_reach(Y, speed, dt, wide, s, e0, span_start, h, n_el,
+                                           n_loc_max)
                 if not (W_ok and e0 == D_lo and n_loc == D_n):
-                    c = 1 - c
-                    nD_old = nD
-                    nD = neighbourhood(e0, n_loc, el_dofs, Dg, c, el_loc)
-                    inverse_columns(LA, lo, mid, hi, Dg, c, nD, nD_old, W_ok, Wt, WDD, unit)
+                    c, nD = _refresh_neighbourhood(e0, n_loc, W_ok, c, nD, el_dofs, Dg, el_loc,
+                                                   LA, lo, mid, hi, Wt, WDD, unit)
                     D_lo, D_n, W_ok = e0, n_loc, True
-                for a in range(nD):
-                    i = Dg[c, a]
-                    wk[W_QD, a] = q[i]
-                    wk[W_VQD, a] = vq[i]
-                    wk[W_DFD, a] = dfree[i]
+                _state_on_neighbourhood(Dg, c, nD, q, vq, dfree, wk)
                 conv, it, e1, dY, lam1, lam2, G1Y, G2Y = newton_step(
                     dt, Y, vY, y1, y2, vy1, vy2, s, e0, span_start, h, n_el, n_spans, table, V,
                     Fs, D_lo, D_n, el_loc, nD, wk, WDD, veh, opt)
@@ -216,31 +216,19 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
                     if e1 < 0 and not wide:
                         wide = True  # the contact point left the element: widen D, same dt
                         continue
-                    if halvings >= 6:
+                    retry, dt, halvings, landing = halve(dt, halvings, landing)
+                    if not retry:
                         if not (np.isfinite(dY) and np.isfinite(lam1) and np.isfinite(lam2)):
                             cause = FAIL_NONFINITE
                         break
-                    halvings += 1  # a hard step: retry it with half the step size
-                    dt *= 0.5
-                    landing = False
-                    continue
-                Yn = Y + dY
-                if prescribed or not landing:
-                    if Yn <= target or prescribed:
-                        ok = True
-                        break
-                    landing = True  # an unexpected overshoot: locate the span end instead
-                if abs(Yn - target) <= 1e-11 * Y_scale:
+                    continue  # a hard step: retry it with half the step size
+                verdict, landing, dt, dt_prev, Y_prev = land(Y + dY, target, dt, dt_prev,
+                                                             Y_prev, landing, prescribed,
+                                                             Y_scale)
+                if verdict == ACCEPT:
                     ok = True
                     break
-                # secant on dt for Y(t + dt) = target (Y is smooth and nearly linear in dt)
-                slope = (Yn - Y_prev) / (dt - dt_prev)
-                dt_prev, Y_prev = dt, Yn
-                if not slope > 0.0:
-                    cause = FAIL_LANDING
-                    break
-                dt = dt + (target - Yn) / slope
-                if not dt > 0.0:
+                if verdict == MISSED:
                     cause = FAIL_LANDING
                     break
             if not ok:
@@ -248,41 +236,17 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
                 fail_t = t
                 break
 
-            # accept the step: the structure's increment on its whole block
-            for i in range(U(lo), U(hi)):
-                dq[i] = dfree[i]
-            for a in range(nD):
-                ga = wk[W_GL, a]
-                if ga != 0.0:
-                    for i in range(U(lo), U(hi)):
-                        dq[i] -= ga * Wt[c, a, i]
-            Y1 = Y + dY
-            g1, g2 = contact_position(Fs, 1, alpha, beta, Rbar, so)
-            y1n, y2n = Y1 + g1, Rbar + g2
-            vy1 = 2.0 * (y1n - y1) / dt - vy1
-            vy2 = 2.0 * (y2n - y2) / dt - vy2
-            vY_new = v0 if prescribed else 2.0 * dY / dt - vY
-            v_mid = dY / dt  # midpoint velocity; Yddot at the nodes is formed from it
-            P = 0.0
-            if prescribed:
-                P = G1Y * lam1 + G2Y * lam2 - TR
-                Wdrv += P * dY
+            # accept the step
+            _advance_structure(dfree, wk, Wt, c, nD, dq, q, vq, dt, lo, hi)
             if damped:
                 Diss += (a0 * band_quadratic(M_band, dq, lo, hi)
                          + a1 * band_quadratic(K_band, dq, lo, hi)) / dt
-            Wext += F1 * (y1n - y1) + F2 * (y2n - y2) + TR * dY
-            c_v = 2.0 / dt
-            for i in range(U(lo), U(hi)):
-                vq[i] = c_v * dq[i] - vq[i]
-                q[i] += dq[i]
-            y1, y2 = y1n, y2n
-            Y, vY, t = Y1, vY_new, t + dt
+            Y, vY, y1, y2, vy1, vy2, v_mid, P, Wext, Wdrv = _advance_vehicle(
+                Fs, Y, vY, y1, y2, vy1, vy2, dY, dt, prescribed, v0, G1Y, G2Y, lam1, lam2,
+                alpha, beta, Rbar, so, F1, F2, TR, Wext, Wdrv)
+            t = t + dt
             steps += 1
-            for f in range(6):
-                Fs[0, f] = Fs[1, f]
-            for f in range(6):
-                for k in range(10):
-                    V[0, f, k] = V[1, f, k]
+            _end_becomes_start(Fs, V)
             e0 = e1
             kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
             # the velocities' O(dt^2) distance from the velocity constraint (constraint_drift)
@@ -297,32 +261,19 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
                 kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
             KB, UB = 0.5 * kb2, 0.5 * ub2
 
-            fc2 = -lam2
-            if F2 != 0.0 and is_wheel and fc2 / F2 < 0.0 and not lost:
-                lost = True
-                lost_at = Y - 0.5 * dY
+            lost, lost_at = _contact_loss(lost, lost_at, -lam2, F2, is_wheel, Y, dY)
             nrow += 1
             _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
                     KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1, y2, drift)
-            r = nrow - 1
-            hist[r, H_FC1] = -lam1
-            hist[r, H_FC2] = fc2
-            hist[r, H_VMID] = v_mid
-            hist[r, H_P] = P if prescribed else np.nan
-            hist[r, H_ITER] = it
-            hist[r, H_NUMDISS] = Numdiss
+            _record_step(hist, nrow - 1, lam1, lam2, v_mid, P if prescribed else np.nan, it,
+                         Numdiss)
             min_u2 = min(min_u2, _min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, Fs[0, 3], s,
                                                  el_lo, el_hi))
-            if not (np.isfinite(Y) and np.isfinite(vY) and np.isfinite(KB + UB)):
-                status = DIVERGED
-                cause = FAIL_NONFINITE
-                fail_t = t
-                break
-            if lost and stop_on_loss:
-                status = CONTACT_LOST
-                break
-            if not prescribed and vY <= 0.0:
-                status = STALLED
+            status = _status_after_step(Y, vY, KB + UB, lost, stop_on_loss, prescribed)
+            if status != RUNNING:
+                if status == DIVERGED:
+                    cause = FAIL_NONFINITE
+                    fail_t = t
                 break
 
             if landing:
@@ -333,26 +284,19 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
                     # a chain: the span just left vibrates on its own from now on
                     KBF += KB
                     UBF += UB
-                    lo, hi = span_dofs[s_new, 0], span_dofs[s_new, 1]
-                    mid = span_split[s_new]
-                    p_tail = tail_bandwidth(M_band, K_band, mid, hi)
-                    el_lo, el_hi = _block_elements(span_dofs, s_new, n, n_el, el_dofs.shape[0])
-                    band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
-                e0 = point_basis(Y, s_new, span_start, h, n_el, n_spans, table, V, 0)
-                fields(V, 0, e0, el_dofs, q2, 0, Fs, 0)
-                vY, vy1, vy2, carnot, drive = _project(vY, vq, vy1, vy2, Fs, V, e0, el_dofs, veh,
-                                                       prescribed, v0, M_band, LM, lo, hi, pw)
+                    lo, hi, mid, p_tail, el_lo, el_hi = _next_block(
+                        s_new, span_dofs, span_split, n, n_el, el_dofs.shape[0], M_band, K_band,
+                        vq, q, Mv, Kq)
+                e0, vY, vy1, vy2, y1, y2, carnot, drive, jump = _change_span(
+                    Y, s_new, vY, vy1, vy2, y1, y2, span_start, h, n_el, n_spans, table, V, Fs,
+                    el_dofs, q2, vq, veh, prescribed, v0, M_band, LM, lo, hi, pw)
                 Wimp += drive
                 Impact += carnot
                 span_impact[s] = carnot
-                if spe > 0.0 and s_new < n_spans:
-                    dt_nom = span_step(h[s_new], vY, spe, dt_ax, dt_nom)
-                g1, g2 = contact_position(Fs, 0, alpha, beta, Rbar, so)
-                y1n, y2n = Y + g1, Rbar + g2
-                jump = F1 * (y1n - y1) + F2 * (y2n - y2)
                 Wjump += jump
                 Wext += jump
-                y1, y2 = y1n, y2n
+                if spe > 0.0 and s_new < n_spans:
+                    dt_nom = span_step(h[s_new], vY, spe, dt_ax, dt_nom)
                 kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
                 KB, UB = 0.5 * kb2, 0.5 * ub2
                 e_struct = KB + UB + KBF + UBF
@@ -370,6 +314,217 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
                     info[I_EXIT_SPEED] = span_speed[n_spans - 1]
                     info[I_E_STRUCT] = e_struct
 
+    _finish_info(info, status, nrow, t, Y, lost, lost_at, min_u2, fail_t, cause)
+    return hist, info, span_speed, span_energy, span_min_u2, span_impact, leave_row, q, vq
+
+
+# --- the concerns of the step loop (module docstring): the inlined ones return the scalars
+# they update, an inlined function cannot rebind its caller's variables ----------------------
+
+@jit
+def _factor_step_matrix(M_band, K_band, a0, a1, dt, A_band, LA, lo, hi):
+    """The step matrix ``A = (2/dt^2 + a0/dt) M_b + (1/2 + a1/dt) K`` (``dt`` in s, Rayleigh
+    coefficients ``a0`` in 1/s, ``a1`` in s) on the DOF block ``[lo, hi)`` into ``A_band``
+    and its Cholesky factor into ``LA``; False where the factorisation meets a pivot that is
+    not positive (a non-finite entry: the loop reports ``FAIL_NONFINITE``)."""
+    for d in range(M_band.shape[0]):
+        for j in range(lo, hi):
+            A_band[d, j] = ((2.0 / dt**2 + a0 / dt) * M_band[d, j]
+                            + (0.5 + a1 / dt) * K_band[d, j])
+    return band_cholesky(A_band, LA, lo, hi)
+
+
+@jit_inline
+def _free_load(Mv, Kq, dt, dfree, lo, hi):
+    """``dfree = 2/dt M_b vq - K q`` on the block ``[lo, hi)``, the right-hand side whose
+    solve ``A^{-1}`` is the structure's increment over the step without the contact
+    (``Mv = M_b vq``, ``Kq = K q`` from the end of the last step)."""
+    c_v = 2.0 / dt
+    for i in range(U(lo), U(hi)):
+        dfree[i] = c_v * Mv[i] - Kq[i]
+    hold(Mv, Kq, dfree)
+
+
+@jit_inline
+def _elements_in_reach(Y, speed, dt, wide, s, e0, span_start, h, n_el, n_loc_max):
+    """How many elements from ``e0`` (the contact point's, at ``Y`` (m)) a step of ``dt`` (s)
+    at ``speed`` (m/s) may visit on span ``s``: two more than 1.5 steps' travel covers, at
+    most ``n_loc_max`` and up to the span's last.
+
+    A step that cannot reach the end of its element needs that element alone: D has 10 DOFs
+    instead of 15, and Newton's O(|D|^2) work halves (if an iterate leaves it all the same,
+    the step is retried on the wider D: ``wide``).
+    """
+    last = (s + 1) * n_el - 1
+    reach = int(1.5 * max(speed, 0.0) * dt / h[s]) + 2
+    n_loc = min(reach, n_loc_max, last - e0 + 1)
+    e_end = span_start[s] + (e0 - s * n_el + 1) * h[s]
+    if not wide and Y + 2.0 * max(speed, 0.0) * dt < e_end:
+        n_loc = 1
+    return n_loc
+
+
+@jit
+def _refresh_neighbourhood(e0, n_loc, reuse, c, nD, el_dofs, Dg, el_loc, LA, lo, mid, hi, Wt,
+                           WDD, unit):
+    """A new neighbourhood D, the DOFs of elements ``e0 .. e0 + n_loc - 1``, into buffer
+    ``1 - c`` of ``Dg`` (:func:`vsi.core.step.neighbourhood`), with its rows of ``A^{-1}``
+    into ``Wt[1 - c]`` and their block ``WDD`` (:func:`vsi.core.step.inverse_columns`; with
+    ``reuse``, ``A`` unchanged since the last D, the rows both share are copied). Returns
+    ``(c, nD)``: the buffer now current and ``|D|``."""
+    c = 1 - c
+    nD_old = nD
+    nD = neighbourhood(e0, n_loc, el_dofs, Dg, c, el_loc)
+    inverse_columns(LA, lo, mid, hi, Dg, c, nD, nD_old, reuse, Wt, WDD, unit)
+    return c, nD
+
+
+@jit_inline
+def _state_on_neighbourhood(Dg, c, nD, q, vq, dfree, wk):
+    """The structure's state and free response on D, rows ``W_QD``, ``W_VQD``, ``W_DFD`` of
+    ``wk``: Newton's starting point (:func:`vsi.core.step.newton_step`)."""
+    for a in range(nD):
+        i = Dg[c, a]
+        wk[W_QD, a] = q[i]
+        wk[W_VQD, a] = vq[i]
+        wk[W_DFD, a] = dfree[i]
+    hold(Dg, q, vq, dfree, wk)
+
+
+@jit_inline
+def _advance_structure(dfree, wk, Wt, c, nD, dq, q, vq, dt, lo, hi):
+    """Accept the step for the structure: its increment on the whole block
+    ``dq = dfree - W gl`` (``gl``: row ``W_GL`` of ``wk``, the contact's load on D), the new
+    ``q`` and ``vq = 2 dq / dt - vq``."""
+    for i in range(U(lo), U(hi)):
+        dq[i] = dfree[i]
+    for a in range(nD):
+        ga = wk[W_GL, a]
+        if ga != 0.0:
+            for i in range(U(lo), U(hi)):
+                dq[i] -= ga * Wt[c, a, i]
+    c_v = 2.0 / dt
+    for i in range(U(lo), U(hi)):
+        vq[i] = c_v * dq[i] - vq[i]
+        q[i] += dq[i]
+    hold(dfree, wk, Wt, dq, q, vq)
+
+
+@jit_inline
+def _advance_vehicle(Fs, Y, vY, y1, y2, vy1, vy2, dY, dt, prescribed, v0, G1Y, G2Y, lam1, lam2,
+                     alpha, beta, Rbar, so, F1, F2, TR, Wext, Wdrv):
+    """Accept the step for the vehicle: ``Y + dY`` (m), its position ``y = (Y + g1, Rbar +
+    g2)`` at the end (fields ``Fs[1]``), the end velocities of the midpoint rule (twice the
+    mean velocity minus the start's, m/s; ``Ydot = v0`` under prescribed motion), and the work
+    (J) of the applied forces and torque, ``Wext``, and of the drive, ``Wdrv``, whose force
+    ``P`` (N) holds ``Ydot`` under prescribed motion. Returns ``(Y, vY, y1, y2, vy1, vy2,
+    v_mid, P, Wext, Wdrv)``, ``v_mid = dY / dt`` the mean speed over the step (m/s)."""
+    Y1 = Y + dY
+    g1, g2 = contact_position(Fs, 1, alpha, beta, Rbar, so)
+    y1n, y2n = Y1 + g1, Rbar + g2
+    vy1 = 2.0 * (y1n - y1) / dt - vy1
+    vy2 = 2.0 * (y2n - y2) / dt - vy2
+    vY_new = v0 if prescribed else 2.0 * dY / dt - vY
+    v_mid = dY / dt  # midpoint velocity; Yddot at the nodes is formed from it
+    P = 0.0
+    if prescribed:
+        P = G1Y * lam1 + G2Y * lam2 - TR
+        Wdrv += P * dY
+    Wext += F1 * (y1n - y1) + F2 * (y2n - y2) + TR * dY
+    return Y1, vY_new, y1n, y2n, vy1, vy2, v_mid, P, Wext, Wdrv
+
+
+@jit_inline
+def _end_becomes_start(Fs, V):
+    """The fields and shape functions of the end of the step (row 1 of ``Fs``, ``V``) become
+    those of the start of the next (row 0)."""
+    for f in range(6):
+        Fs[0, f] = Fs[1, f]
+    for f in range(6):
+        for k in range(10):
+            V[0, f, k] = V[1, f, k]
+    hold(Fs, V)
+
+
+@jit_inline
+def _contact_loss(lost, lost_at, fc2, F2, is_wheel, Y, dY):
+    """A wheel loses contact where its contact force across the guideway ``fc2`` (N, over
+    the step ending at ``Y`` (m)) turns against its load ``F2``; a magnet holds the gap
+    actively. Returns ``(lost, lost_at)``, the first loss at the step's midpoint (m)."""
+    if F2 != 0.0 and is_wheel and fc2 / F2 < 0.0 and not lost:
+        return True, Y - 0.5 * dY
+    return lost, lost_at
+
+
+@jit_inline
+def _record_step(hist, r, lam1, lam2, v_mid, P, it, Numdiss):
+    """The columns of history row ``r`` that only a step has: the contact forces on the
+    guideway ``-lam`` (N) and the midpoint speed (m/s) over it, the drive's force (N; NaN
+    under free motion), Newton's iterations and the numerical dissipation so far (J)."""
+    hist[r, H_FC1] = -lam1
+    hist[r, H_FC2] = -lam2
+    hist[r, H_VMID] = v_mid
+    hist[r, H_P] = P
+    hist[r, H_ITER] = it
+    hist[r, H_NUMDISS] = Numdiss
+
+
+@jit_inline
+def _status_after_step(Y, vY, E_struct, lost, stop_on_loss, prescribed):
+    """``RUNNING``, or why the run ends after the step: a non-finite state (``DIVERGED``),
+    a loss of contact with ``stop_on_loss`` (``CONTACT_LOST``), or ``Ydot <= 0`` under free
+    motion (``STALLED``)."""
+    if not (np.isfinite(Y) and np.isfinite(vY) and np.isfinite(E_struct)):
+        return DIVERGED
+    if lost and stop_on_loss:
+        return CONTACT_LOST
+    if not prescribed and vY <= 0.0:
+        return STALLED
+    return RUNNING
+
+
+# --- a change of span, and the end of the run -------------------------------------------
+
+@jit
+def _next_block(s, span_dofs, span_split, n, n_el, n_elements, M_band, K_band, vq, q, Mv, Kq):
+    """On a chain, the DOF block of span ``s`` becomes the stepped one: returns its ``(lo,
+    hi, mid, p_tail, el_lo, el_hi)`` (:func:`vsi.core.banded.band_pair_matvec`,
+    :func:`_block_elements`), with ``Mv = M_b vq`` and ``Kq = K q`` formed on it."""
+    lo, hi = span_dofs[s, 0], span_dofs[s, 1]
+    mid = span_split[s]
+    p_tail = tail_bandwidth(M_band, K_band, mid, hi)
+    el_lo, el_hi = _block_elements(span_dofs, s, n, n_el, n_elements)
+    band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
+    return lo, hi, mid, p_tail, el_lo, el_hi
+
+
+@jit
+def _change_span(Y, s, vY, vy1, vy2, y1, y2, span_start, h, n_el, n_spans, table, V, Fs,
+                 el_dofs, q2, vq, veh, prescribed, v0, M_band, LM, lo, hi, pw):
+    """The contact point at ``Y`` (m), the end of a span, moves on to span ``s``: a perfectly
+    plastic impact onto its kinematics (:func:`_project`, on the DOF block ``[lo, hi)``), and
+    the jump of the vehicle's position ``y`` to them. ``V[0]``, ``Fs[0]`` receive the start of
+    the next step.
+
+    Returns ``(e0, vY, vy1, vy2, y1, y2, carnot, drive, jump)``: the contact point's element,
+    the projected velocities (m/s), the new position (m), and the ledger's entries (J): the
+    Carnot loss, the work of the drive's impulse (prescribed motion) and the work of the
+    applied forces through the jump.
+    """
+    e0 = point_basis(Y, s, span_start, h, n_el, n_spans, table, V, 0)
+    fields(V, 0, e0, el_dofs, q2, 0, Fs, 0)
+    vY, vy1, vy2, carnot, drive = _project(vY, vq, vy1, vy2, Fs, V, e0, el_dofs, veh,
+                                           prescribed, v0, M_band, LM, lo, hi, pw)
+    g1, g2 = contact_position(Fs, 0, veh[V_ALPHA], veh[V_BETA], veh[V_RBAR], veh[V_SO])
+    y1n, y2n = Y + g1, veh[V_RBAR] + g2
+    jump = veh[V_F1] * (y1n - y1) + veh[V_F2] * (y2n - y2)
+    return e0, vY, vy1, vy2, y1n, y2n, carnot, drive, jump
+
+
+@jit_inline
+def _finish_info(info, status, nrow, t, Y, lost, lost_at, min_u2, fail_t, cause):
+    """The run's ``info`` vector (layout ``I_*``) at its end; the exit speed and the energy
+    left in the structure are set at the exit."""
     info[I_STATUS] = status
     info[I_NROWS] = nrow
     info[I_T] = t
@@ -379,7 +534,6 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
     info[I_MIN_U2] = min_u2
     info[I_FAIL_T] = fail_t
     info[I_FAIL_CAUSE] = cause if status == DIVERGED else FAIL_NONE
-    return hist, info, span_speed, span_energy, span_min_u2, span_impact, leave_row, q, vq
 
 
 @jit
