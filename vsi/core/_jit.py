@@ -20,6 +20,17 @@ in one block. The time step is written so that its kernels meet both:
 
 Measured on the paper's case: 32 reference-count pairs a step before, about 2 after;
 4.4 -> 3.7 ms.
+
+Which helpers to inline. numba's inliner (``jit_inline``) copies each array argument into
+a new variable with a reference-count pair of its own; where the helper branches or calls a
+compiled function that stays a call, LLVM merges its decrements across the branches and the
+pair is no longer pruned. A helper that takes arrays and branches is therefore a plain
+``jit`` leaf with one exit and a :func:`hold` there: its own pairs are pruned when it is
+compiled, and LLVM then inlines it with none (``jit_inline`` is for straight-line code or
+code that calls nothing). A helper that calls another compiled function that LLVM does not
+inline keeps the pairs of all its arrays at every call: write such code out in the kernel.
+Measured on the train step (``vsi.core.train_step``): 1460 reference-count calls a step
+with ten blocks on the span before, 61 after; 21 -> 11 us a step.
 """
 
 from numba import njit

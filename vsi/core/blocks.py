@@ -18,67 +18,79 @@ guideway), ``Fb[k, r, f]`` field values (rows: 0 start with ``q0``, 1 end with `
 ``st[k, S_*]`` the state (:mod:`vsi.core.layout`).
 """
 
-from ._jit import jit, jit_inline
+from ._jit import hold, jit
 from .kinematics import fields, point_basis
 from .layout import B_ALPHA, B_BETA, B_POS
 
 
-@jit_inline
+@jit
 def on_guideway(bs, k, n_spans):
     """True while block ``k`` is on a span."""
-    return 0 <= bs[k] < n_spans
+    on = 0 <= bs[k] < n_spans
+    hold(bs)
+    return on
 
 
-@jit_inline
+@jit
 def locate_block(Y, k, iv, bp, bs, Vb, eb, span_start, h, n_el, table):
     """Shape functions of block ``k`` at the nominal position ``Y`` into ``Vb[k, iv]``."""
     e = point_basis(Y - bp[k, B_POS], bs[k], span_start, h, n_el, span_start.shape[0], table,
                     Vb[k], iv)
     eb[k, iv] = e
+    hold(bp, bs, Vb, eb, span_start, h, table)
     return e
 
 
-@jit_inline
+@jit
 def block_fields(k, iv, Vb, eb, el_dofs, X, r, Fb, jf):
     """``Fb[k, jf]``: the fields at block ``k``'s point ``iv`` of the structural vector ``X[r]``."""
     fields(Vb[k], iv, eb[k, iv], el_dofs, X, r, Fb[k], jf)
+    hold(Vb, eb, el_dofs, X, Fb)
 
 
-@jit_inline
+@jit
 def contact_functions(Fb, k, j, bp):
     """``(g1, g2)`` of block ``k`` from its field row ``Fb[k, j]`` (linear contact)."""
-    return (bp[k, B_ALPHA] * Fb[k, j, 0] + bp[k, B_BETA] * Fb[k, j, 4], Fb[k, j, 3])
+    g1, g2 = bp[k, B_ALPHA] * Fb[k, j, 0] + bp[k, B_BETA] * Fb[k, j, 4], Fb[k, j, 3]
+    hold(Fb, bp)
+    return g1, g2
 
 
-@jit_inline
+@jit
 def slopes(Fb, k, j, bp):
     """``(J1Y, J2Y) = d(y1, y2)/dY`` at fixed ``q`` from the field row ``Fb[k, j]``."""
-    return (1.0 + bp[k, B_ALPHA] * Fb[k, j, 1] + bp[k, B_BETA] * Fb[k, j, 5], Fb[k, j, 4])
+    J1Y, J2Y = 1.0 + bp[k, B_ALPHA] * Fb[k, j, 1] + bp[k, B_BETA] * Fb[k, j, 5], Fb[k, j, 4]
+    hold(Fb, bp)
+    return J1Y, J2Y
 
 
-@jit_inline
+@jit
 def position(Fb, k, j, bp, bs, n_spans):
     """``(g1_k, g2_k)`` with the fields of ``Fb[k, j]`` (zero off the guideway). A block's
     position ``(Y - p_k + g1, Rbar_k + g2)`` is kept as ``(g1, g2)``: its increments, formed
     in the Newton residual with a weight ``2 M / dt^2``, would otherwise lose the digits of
     ``Y`` and ``Rbar``."""
+    g1 = g2 = 0.0
     if 0 <= bs[k] < n_spans:
-        return contact_functions(Fb, k, j, bp)
-    return 0.0, 0.0
+        g1, g2 = contact_functions(Fb, k, j, bp)
+    hold(Fb, bp, bs)
+    return g1, g2
 
 
-@jit_inline
+@jit
 def contact_dot(Vb, k, iv, eb, el_dofs, X, r, bp):
     """``(c1_k . X[r], c2_k . X[r])``: the contact functions of the structural vector ``X[r]``
     at block ``k``'s point ``iv`` (the three fields they need, not all six)."""
     e = eb[k, iv]
     s1 = s2 = 0.0
     if e >= 0:
-        for j in range(6, 10):
-            i = el_dofs[e, j]
-            if i >= 0:
-                s1 += Vb[k, iv, 0, j] * X[r, i]
-        s1 *= bp[k, B_ALPHA]
+        a = bp[k, B_ALPHA]
+        if a != 0.0:  # u1: not read by a magnet_c
+            for j in range(6, 10):
+                i = el_dofs[e, j]
+                if i >= 0:
+                    s1 += Vb[k, iv, 0, j] * X[r, i]
+            s1 *= a
         b = bp[k, B_BETA]
         for j in range(6):
             i = el_dofs[e, j]
@@ -86,6 +98,7 @@ def contact_dot(Vb, k, iv, eb, el_dofs, X, r, bp):
                 x = X[r, i]
                 s1 += b * Vb[k, iv, 4, j] * x
                 s2 += Vb[k, iv, 3, j] * x
+    hold(Vb, eb, el_dofs, X, bp)
     return s1, s2
 
 
@@ -95,18 +108,19 @@ def scatter(out, r, Vb, k, iv, eb, el_dofs, w1, w2, bp):
     ``(y1_k, y2_k)`` spread on the DOFs by the contact functions' rows ``c1 = alpha a_u1 +
     beta a_u2S``, ``c2 = a_u2``."""
     e = eb[k, iv]
-    if e < 0:
-        return
-    c0 = w1 * bp[k, B_ALPHA]
-    c4 = w1 * bp[k, B_BETA]
-    for j in range(6, 10):
-        i = el_dofs[e, j]
-        if i >= 0:
-            out[r, i] += c0 * Vb[k, iv, 0, j]
-    for j in range(6):
-        i = el_dofs[e, j]
-        if i >= 0:
-            out[r, i] += c4 * Vb[k, iv, 4, j] + w2 * Vb[k, iv, 3, j]
+    if e >= 0:
+        c0 = w1 * bp[k, B_ALPHA]
+        c4 = w1 * bp[k, B_BETA]
+        if c0 != 0.0:  # no load along the guideway (a magnet_c, or w1 = 0)
+            for j in range(6, 10):
+                i = el_dofs[e, j]
+                if i >= 0:
+                    out[r, i] += c0 * Vb[k, iv, 0, j]
+        for j in range(6):
+            i = el_dofs[e, j]
+            if i >= 0:
+                out[r, i] += c4 * Vb[k, iv, 4, j] + w2 * Vb[k, iv, 3, j]
+    hold(out, Vb, eb, el_dofs, bp)
 
 
 @jit

@@ -3,15 +3,17 @@ Newton system and the projection's Woodbury capacitance matrix, a few dozen unkn
 
 ``lu_factor`` overwrites ``A[:n, :n]`` with its factors and returns False for a singular
 matrix; ``lu_solve`` then solves ``A x = b`` in place of ``b`` as often as needed (the step's
-chord Newton factors once and solves at every iteration).
+chord Newton factors once and solves at every iteration). Both are leaves with one
+exit, so that LLVM inlines them with no reference counts (:mod:`vsi.core._jit`).
 """
 
-from ._jit import jit
+from ._jit import hold, jit
 
 
 @jit
 def lu_factor(A, n, piv):
     """Doolittle LU of ``A[:n, :n]`` with row pivots ``piv[:n]``; False if singular."""
+    ok = True
     for j in range(n):
         p = j
         big = abs(A[j, j])
@@ -21,7 +23,8 @@ def lu_factor(A, n, piv):
                 p = i
         piv[j] = p
         if not big > 0.0:
-            return False
+            ok = False  # one return (inlined: vsi.core._jit)
+            break
         if p != j:
             for c in range(n):
                 A[j, c], A[p, c] = A[p, c], A[j, c]
@@ -32,7 +35,8 @@ def lu_factor(A, n, piv):
             if f != 0.0:
                 for c in range(j + 1, n):
                     A[i, c] -= f * A[j, c]
-    return True
+    hold(A, piv)
+    return ok
 
 
 @jit
@@ -53,4 +57,5 @@ def lu_solve(A, n, piv, b):
         for c in range(i + 1, n):
             s -= A[i, c] * b[c]
         b[i] = s / A[i, i]
+    hold(A, piv, b)
 

@@ -22,22 +22,23 @@ Jacobian and the discrete derivative are returned as scalar coefficients of the 
 
 import numpy as np
 
-from ._jit import hold, jit_inline
+from ._jit import hold, jit, jit_inline
 
 
-@jit_inline
+@jit
 def locate(Y, s, span_start, h, n_el, n_spans):
     """Element index and local coordinate ``xi`` of ``Y`` on span ``s`` (``-1`` off the spans).
 
     Points slightly outside the span are extrapolated on its first or last element, which
     is what a Newton iterate needs before a change of span is located exactly.
     """
-    if s < 0 or s >= n_spans:
-        return -1, 0.0
-    j = int(np.floor((Y - span_start[s]) / h[s]))
-    j = min(max(j, 0), n_el - 1)
-    xi = (Y - span_start[s]) / h[s] - j
-    return s * n_el + j, xi
+    e, xi = -1, 0.0
+    if 0 <= s < n_spans:
+        j = int(np.floor((Y - span_start[s]) / h[s]))
+        j = min(max(j, 0), n_el - 1)
+        e, xi = s * n_el + j, (Y - span_start[s]) / h[s] - j
+    hold(span_start, h)
+    return e, xi
 
 
 @jit_inline
@@ -103,17 +104,16 @@ def fields(V, iv, e, dofs, X, r, Fs, jf):
 def combine(out, ro, V, iv, e, dofs, c0, c1, c4, d3, d4):
     """``out[ro] += c0 a_0 + c1 a_1 + c4 a_4`` and ``out[ro + 1] += d3 a_3 + d4 a_4``: the
     two rows of a Jacobian-like pair (``dphi1/dq``, ``dphi2/dq``) from field coefficients."""
-    if e < 0:
-        return
-    for k in range(6, 10):
-        i = dofs[e, k]
-        if i >= 0:
-            out[ro, i] += c0 * V[iv, 0, k] + c1 * V[iv, 1, k]
-    for k in range(6):
-        i = dofs[e, k]
-        if i >= 0:
-            out[ro, i] += c4 * V[iv, 4, k]
-            out[ro + 1, i] += d3 * V[iv, 3, k] + d4 * V[iv, 4, k]
+    if e >= 0:
+        for k in range(6, 10):
+            i = dofs[e, k]
+            if i >= 0:
+                out[ro, i] += c0 * V[iv, 0, k] + c1 * V[iv, 1, k]
+        for k in range(6):
+            i = dofs[e, k]
+            if i >= 0:
+                out[ro, i] += c4 * V[iv, 4, k]
+                out[ro + 1, i] += d3 * V[iv, 3, k] + d4 * V[iv, 4, k]
 
 
 @jit_inline

@@ -2,9 +2,10 @@
 
 Each step is :func:`vsi.core.train_step.train_newton` (the constrained midpoint rule of
 :mod:`vsi.core.integrator`, block by block). The loop here does the rest, one concern per
-function: the step size and the landing on the next change of kinematics (:func:`_land`),
-the acceptance of a step with its energy ledger (:func:`_accept`), the deck's response at
-every midspan (:func:`_deck`), and the changes of kinematics (:func:`_change`): a block's
+function: the step size and the landing on the next change of kinematics
+(:mod:`vsi.core.landing`), the acceptance of a step with its energy ledger
+(:func:`_accept`), the deck's response at every midspan (:func:`_deck`), and the changes of
+kinematics (:func:`_change`): a block's
 arrival on the first span, a support or joint, its departure, projected together when they
 fall in the same instant (formulation note, Sec. 6). The whole structure is stepped (no
 modal shortcut for the spans left behind, which a train may still load).
@@ -20,6 +21,7 @@ from ._jit import jit
 from .banded import band_cholesky, band_pair_matvec, band_quadratic, tail_bandwidth
 from .blocks import block_fields, locate_block, next_event, position
 from .integrator import _grow, _min_deflection, span_step
+from .landing import ACCEPT, MISSED, first_step, halve, land
 from .layout import (CONTACT_LOST, DIVERGED, EXITED, FAIL_LANDING, FAIL_NEWTON, FAIL_NONE,
                      FAIL_NONFINITE, RUNNING, STALLED, TIME_LIMIT, B_F1, B_F2, B_IY, B_M, B_POS, B_SC, B_SF, B_SK, B_SM, B_TR,
                      B_WHEEL, N_BS, N_TH, N_TI, O_DT, O_DTAX, O_MAXSTEPS, O_PRESCRIBED, O_SPE,
@@ -101,9 +103,10 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
     band_cholesky(M_band, LM, lo, hi)
     X = np.zeros((4, n))
     Z = np.zeros((2 * n_blk, n))
-    act = np.zeros(n_blk, dtype=np.int64)
+    act = np.zeros((n_blk, 3), dtype=np.int64)
     Jm = np.zeros((2 * n_blk + 1, 2 * n_blk + 1))
     piv = np.zeros(2 * n_blk + 1, dtype=np.int64)
+    du = np.zeros(2 * n_blk + 1)
     W = np.zeros((4 * n_blk + 3, n))
     Gm = np.zeros((2 * n_blk, 2 * n_blk))
     share = np.zeros(n_blk)
@@ -141,12 +144,8 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
             for k in range(n_blk):
                 lam_save[k, 0] = st[k, S_L1]
                 lam_save[k, 1] = st[k, S_L2]
-            dt = min(dt_nom, t_max - t)
-            speed = v0 if prescribed else vY
-            # land exactly on the next change of kinematics, with a step of 0.5 to 1.5 nominal
-            landing = Y + 1.5 * speed * dt >= target
-            if landing and speed > 0.0:
-                dt = min((target - Y) / speed, 1.5 * dt_nom)
+            # land exactly on the next change of kinematics (vsi.core.landing)
+            dt, landing = first_step(Y, v0 if prescribed else vY, dt_nom, t_max, t, target)
             ok = False
             halvings = 0
             it = 0
@@ -165,36 +164,24 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
                     dt_fact = dt
                 conv, it, dY, P = train_newton(dt, Y, vY, q, Mv, Kq, LA, lo, mid, hi, bp, bs,
                                                Vb, eb, Fb, st, span_start, h, n_el, table,
-                                               el_dofs, X, Z, act, Jm, piv, rng, tot, opt)
+                                               el_dofs, X, Z, act, Jm, piv, du, rng, tot, opt)
                 if not conv:
                     if not np.isfinite(dY):
                         cause = FAIL_NONFINITE
-                    if halvings >= 6:
+                    # a hard step: retry it with half the step size
+                    retry, dt, halvings, landing = halve(dt, halvings, landing)
+                    if not retry:
                         break
-                    halvings += 1  # a hard step: retry it with half the step size
-                    dt *= 0.5
-                    landing = False
                     for k in range(n_blk):
                         st[k, S_L1] = lam_save[k, 0]
                         st[k, S_L2] = lam_save[k, 1]
                     continue
-                Yn = Y + dY
-                if prescribed or not landing:
-                    if Yn <= target or prescribed:
-                        ok = True
-                        break
-                    landing = True  # an unexpected overshoot: locate the change instead
-                if abs(Yn - target) <= 1e-11 * Y_scale:
+                verdict, landing, dt, dt_prev, Y_prev = land(Y + dY, target, dt, dt_prev, Y_prev,
+                                                             landing, prescribed, Y_scale)
+                if verdict == ACCEPT:
                     ok = True
                     break
-                # secant on dt for Y(t + dt) = target (Y is smooth and nearly linear in dt)
-                slope = (Yn - Y_prev) / (dt - dt_prev)
-                dt_prev, Y_prev = dt, Yn
-                if not slope > 0.0:
-                    cause = FAIL_LANDING
-                    break
-                dt = dt + (target - Yn) / slope
-                if not dt > 0.0:
+                if verdict == MISSED:
                     cause = FAIL_LANDING
                     break
             if not ok:

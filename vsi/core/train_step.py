@@ -29,7 +29,7 @@ quadratic, so their midpoint force is their exact discrete gradient).
 
 import numpy as np
 
-from ._jit import jit
+from ._jit import hold, jit
 from .banded import band_matvec, band_solve, band_solve_split
 from .blocks import block_fields, contact_dot, contact_functions, locate_block, scatter, slopes
 from .dense import lu_factor, lu_solve
@@ -49,40 +49,50 @@ def suspension(bp, st, k, dt):
     ``dz = (b dt zdot + Fs + a dy2 - f0) / (a + b)``, ``f0 = k (z - y2) + Fs`` (zeros for an
     unsprung block)."""
     kk = bp[k, B_SK]
-    if not kk > 0.0:
-        return 0.0, 0.0, 0.0, 0.0
-    a = 0.5 * kk + bp[k, B_SC] / dt
-    b = 2.0 * bp[k, B_SM] / dt**2
-    f0 = kk * (st[k, S_Z] - st[k, S_G2]) + bp[k, B_SF]
-    s0 = f0 + a * (b * dt * st[k, S_VZ] + bp[k, B_SF] - f0) / (a + b)
-    return a * b / (a + b), s0, a, b
+    sK = s0 = a = b = 0.0
+    if kk > 0.0:
+        a = 0.5 * kk + bp[k, B_SC] / dt
+        b = 2.0 * bp[k, B_SM] / dt**2
+        f0 = kk * (st[k, S_Z] - st[k, S_G2]) + bp[k, B_SF]
+        s0 = f0 + a * (b * dt * st[k, S_VZ] + bp[k, B_SF] - f0) / (a + b)
+        sK = a * b / (a + b)
+    hold(bp, st)
+    return sK, s0, a, b
 
 
 @jit
 def has_inertia(bp, k):
     """Block ``k`` resists the guideway's motion: it has a mass or a suspension."""
-    return bp[k, B_M] > 0.0 or bp[k, B_SK] > 0.0
+    yes = bp[k, B_M] > 0.0 or bp[k, B_SK] > 0.0
+    hold(bp)
+    return yes
 
 
 @jit
 def train_newton(dt, Y, vY, q, Mv, Kq, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_start, h,
-                 n_el, table, el_dofs, X, Z, act, Jm, piv, rng, tot, opt):
+                 n_el, table, el_dofs, X, Z, act, Jm, piv, du, rng, tot, opt):
     """Newton iterations of one step from ``(Y, vY, q)`` and the blocks' state ``st``.
 
     ``Mv = M_b qdot``, ``Kq = K q``; ``LA``: the banded factor of the step's matrix ``A`` on the
     DOF block ``[lo, hi)`` (split at ``mid``). Work arrays: ``X`` four rows of length
     ``n_dofs`` (right-hand side, ``dq``, ``q1``, ``q_bar``), ``Z`` ``2 n_blocks`` rows (the
-    columns ``A^{-1} cbar_j``), ``act`` (``n_blocks``, int), ``Jm`` the dense Jacobian
-    (``2 n_blocks + 1`` square) and its pivots ``piv``; ``rng``, ``tot``: the blocks on the
-    guideway and the totals of :mod:`vsi.core.layout` (``T_*``; the blocks on rigid ground
-    enter only through them, so a block on the approach or departure costs nothing); the
-    Jacobian is formed once per step (a Jacobian kept
-    from the step before, whose blocks have moved on by a 128th of an element, was measured
-    to need twice the iterations, and to cost more from four blocks on). On return ``X[1]`` holds ``dq``, ``Vb[:, 1]``, ``eb[:, 1]``
-    and ``Fb[:, 1..3]`` the end of the step, ``st[:, S_L*]`` the multipliers the structure
-    felt and ``st[:, S_G*Y]`` the discrete derivatives. Returns ``(converged, iterations,
-    dY, P)``; ``P`` is the drive force the prescribed motion needs (the ``Y`` row's residual;
-    0 under free motion).
+    columns ``A^{-1} cbar_j``), ``act`` (``n_blocks x 3``, int: the unknowns' map of
+    :func:`_unknowns`), ``Jm`` the dense Jacobian (``2 n_blocks + 1`` square), its pivots
+    ``piv`` and ``du`` (``2 n_blocks + 1``: the residuals, then the corrections); ``rng``, ``tot``: the blocks on the guideway and the totals of
+    :mod:`vsi.core.layout` (``T_*``; the blocks on rigid ground enter only through them, so a
+    block on the approach or departure costs nothing). The Jacobian is formed once per step
+    (a Jacobian kept from the step before, whose blocks have moved on by a 128th of an
+    element, was measured to need twice the iterations: the system is so nearly linear that
+    a fresh Jacobian converges in one correction, a stale one at the rate of its error).
+
+    Converged when the last corrections of ``dY`` and of the multipliers are below ``tol``
+    times their scales; the state is then evaluated once more, at the corrected values (the
+    ``Y`` row's residual is its stiffness ``2 I_Y / dt^2`` times the correction, which only
+    that evaluation makes small enough for the energy balance). On return ``X[1]`` holds ``dq``, ``Vb[:, 1]``, ``eb[:, 1]`` and ``Fb[:, 1..3]``
+    the end of the step, ``st[:, S_L*]`` the multipliers the structure felt and
+    ``st[:, S_G*Y]`` the discrete derivatives. Returns ``(converged, corrections, dY, P)``;
+    ``P`` is the drive force the prescribed motion needs (the ``Y`` row's residual; 0 under
+    free motion).
     """
     prescribed = opt[O_PRESCRIBED] > 0.5
     tol, max_it = opt[O_TOL], int(opt[O_MAXIT])
@@ -91,20 +101,13 @@ def train_newton(dt, Y, vY, q, Mv, Kq, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, 
     c_v = 2.0 / dt
     dY_small = 1e-9 * Y_scale
     # the Y row's own inertia (rotary inertias, sprung masses and the masses of the blocks on
-    # rigid ground, whose ydot1 = Ydot) and forces, and the blocks whose multipliers are
-    # unknowns
+    # rigid ground, whose ydot1 = Ydot) and forces
     k_lo, k_hi = rng[0], rng[1]
     kI = k2 * (tot[T_IY] + tot[T_SM] + tot[T_MOFF])
     FY = tot[T_TR] + tot[T_F1OFF]
-    m = 0
-    for k in range(k_lo, k_hi):
-        if has_inertia(bp, k):
-            act[m] = k
-            m += 1
     o = 0 if prescribed else 1
-    nu = 2 * m + o
+    m, nu = _unknowns(bp, k_lo, k_hi, o, act)
     dY = opt[O_V0] * dt if prescribed else vY * dt
-    du = np.zeros(nu)
     conv = False
     it = 0
     P = 0.0
@@ -129,21 +132,41 @@ def train_newton(dt, Y, vY, q, Mv, Kq, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, 
         a = 0
         for k in range(k_lo, k_hi):
             block_fields(k, 1, Vb, eb, el_dofs, X, 2, Fb, 1)
-            G1Y, G2Y = _discrete_slopes(Vb, eb, el_dofs, X, Fb, k, bp, dY, dY_small)
+            # G_kY of the linear contact functions: the secant of c_k(S) . q_bar (X[3])
+            # over the step, or its midpoint derivative (the fields in rows 2 and 3 of Fb)
+            # where the step hardly moves (written out here: a helper function that calls
+            # others keeps the reference counts of its arrays, vsi.core._jit)
+            if abs(dY) >= dY_small:
+                g1a, g2a = contact_dot(Vb, k, 0, eb, el_dofs, X, 3, bp)
+                g1b, g2b = contact_dot(Vb, k, 1, eb, el_dofs, X, 3, bp)
+                G1Y, G2Y = 1.0 + (g1b - g1a) / dY, (g2b - g2a) / dY
+            else:
+                block_fields(k, 0, Vb, eb, el_dofs, X, 3, Fb, 2)
+                block_fields(k, 1, Vb, eb, el_dofs, X, 3, Fb, 3)
+                s1a, s2a = slopes(Fb, k, 2, bp)
+                s1b, s2b = slopes(Fb, k, 3, bp)
+                G1Y, G2Y = 0.5 * (s1a + s1b), 0.5 * (s2a + s2b)
             st[k, S_G1Y] = G1Y
             st[k, S_G2Y] = G2Y
-            l1, l2 = _multipliers(bp, st, k)
-            RY += G1Y * l1 + G2Y * l2
             if has_inertia(bp, k):
                 g1, g2 = contact_functions(Fb, k, 1, bp)
                 kM = k2 * bp[k, B_M]
                 sK, s0, _, _ = suspension(bp, st, k, dt)
-                dy1 = dY + g1 - st[k, S_G1]
-                dy2 = g2 - st[k, S_G2]
-                du[o + 2 * a] = kM * (dy1 - dt * st[k, S_VY1]) - bp[k, B_F1] - l1
-                du[o + 2 * a + 1] = ((kM + sK) * dy2 - kM * dt * st[k, S_VY2] - bp[k, B_F2]
-                                     - s0 - l2)
+                # the multipliers the block's position asks for (its midpoint equations)
+                r1 = kM * (dY + g1 - st[k, S_G1] - dt * st[k, S_VY1]) - bp[k, B_F1]
+                r2 = (kM + sK) * (g2 - st[k, S_G2]) - kM * dt * st[k, S_VY2] - bp[k, B_F2] - s0
+                c1, c2 = act[a, 1], act[a, 2]
+                if c1 < 0:
+                    # no contact along the guideway (c1 = 0): lam1 acts on Y alone, as the
+                    # explicit function of dY above, and adds its stiffness to the Y row
+                    st[k, S_L1] = r1
+                    kY += kM * G1Y
+                else:
+                    du[c1] = r1 - st[k, S_L1]
+                du[c2] = r2 - st[k, S_L2]
                 a += 1
+            l1, l2 = _multipliers(bp, st, k)
+            RY += G1Y * l1 + G2Y * l2
         if prescribed:
             P = RY
         else:
@@ -167,72 +190,92 @@ def train_newton(dt, Y, vY, q, Mv, Kq, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, 
         # its stiffness 2 M / dt^2 (which only small halved steps reach)
         big_l = 0.0
         for a in range(m):
-            k = act[a]
-            st[k, S_L1] += du[o + 2 * a]
-            st[k, S_L2] += du[o + 2 * a + 1]
+            k = act[a, 0]
             sK, _, _, _ = suspension(bp, st, k, dt)
             kM = k2 * bp[k, B_M]
-            big_l = max(big_l, abs(du[o + 2 * a]) / (tol * L_scale + ROUND * kM * q_scale),
-                        abs(du[o + 2 * a + 1]) / (tol * L_scale + ROUND * (kM + sK) * q_scale))
+            if act[a, 1] >= 0:
+                big_l = max(big_l, abs(du[act[a, 1]]) / (tol * L_scale + ROUND * kM * q_scale))
+            big_l = max(big_l, abs(du[act[a, 2]]) / (tol * L_scale + ROUND * (kM + sK) * q_scale))
         dYc = 0.0 if prescribed else du[0]
-        dY += dYc
-        it += 1
         if not (np.isfinite(dYc) and np.isfinite(big_l)):
             conv = False
             break
+        for a in range(m):
+            k = act[a, 0]
+            if act[a, 1] >= 0:
+                st[k, S_L1] += du[act[a, 1]]
+            st[k, S_L2] += du[act[a, 2]]
+        dY += dYc
+        it += 1
         conv = abs(dYc) <= tol * Y_scale and big_l <= 1.0
+    # one exit, where every array dies: the step is a leaf (all its helpers inlined), so
+    # its reference counts are pruned (vsi.core._jit)
+    hold(q, Mv, Kq, LA, bp, bs, Vb, eb, Fb, st, span_start, h, table, el_dofs, X, Z, act, Jm,
+         piv, du, rng, tot, opt)
     return conv, it, dY, P
+
+
+@jit
+def _unknowns(bp, k_lo, k_hi, o, act):
+    """The unknowns of a step after ``dY`` (``o = 1`` under free motion, 0 prescribed): for
+    each block with inertia on the guideway, ``act[a] = (k, column of lam1 or -1, column of
+    lam2)``. A block whose contact does not move the structure along the guideway (``c1 =
+    0``: ``magnet_c``) has no ``lam1`` unknown: its ``lam1`` is an explicit function of
+    ``dY``. Returns ``(m, nu)``: the number of such blocks and of unknowns."""
+    m = 0
+    nu = o
+    for k in range(k_lo, k_hi):
+        if has_inertia(bp, k):
+            act[m, 0] = k
+            if bp[k, B_ALPHA] == 0.0 and bp[k, B_BETA] == 0.0:
+                act[m, 1] = -1
+            else:
+                act[m, 1] = nu
+                nu += 1
+            act[m, 2] = nu
+            nu += 1
+            m += 1
+    hold(bp, act)
+    return m, nu
 
 
 @jit
 def _multipliers(bp, st, k):
     # the multipliers block k's contact exerts on the structure: unknowns where it has
     # inertia, its applied forces otherwise (a massless moving force)
+    l1, l2 = -bp[k, B_F1], -bp[k, B_F2]
     if has_inertia(bp, k):
-        return st[k, S_L1], st[k, S_L2]
-    return -bp[k, B_F1], -bp[k, B_F2]
-
-
-@jit
-def _discrete_slopes(Vb, eb, el_dofs, X, Fb, k, bp, dY, dY_small):
-    # G_kY of the linear contact functions: the secant of c_k(S) . q_bar (X[3]) over the
-    # step, or its midpoint derivative (the fields in rows 2 and 3 of Fb) where the step
-    # hardly moves
-    if abs(dY) >= dY_small:
-        g1a, g2a = contact_dot(Vb, k, 0, eb, el_dofs, X, 3, bp)
-        g1b, g2b = contact_dot(Vb, k, 1, eb, el_dofs, X, 3, bp)
-        return 1.0 + (g1b - g1a) / dY, (g2b - g2a) / dY
-    block_fields(k, 0, Vb, eb, el_dofs, X, 3, Fb, 2)
-    block_fields(k, 1, Vb, eb, el_dofs, X, 3, Fb, 3)
-    s1a, s2a = slopes(Fb, k, 2, bp)
-    s1b, s2b = slopes(Fb, k, 3, bp)
-    return 0.5 * (s1a + s1b), 0.5 * (s2a + s2b)
+        l1, l2 = st[k, S_L1], st[k, S_L2]
+    hold(bp, st)
+    return l1, l2
 
 
 @jit
 def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, hi, Z, Jm):
     """The chord Jacobian of :func:`train_newton` in ``Jm[:nu, :nu]``.
 
-    Rows: the ``Y`` row (free motion), then ``(lam1, lam2)`` of each active block. The
-    geometric terms (the multipliers times the change of the shape functions with ``Y``) are
-    left out: they are ``O(lam dt^2 / (M h))`` against the inertia and only slow the
-    convergence a little.
+    Rows and columns: the ``Y`` row (free motion; ``kY`` its stiffness), then the unknown
+    multipliers of the active blocks (``act``, :func:`_unknowns`). The geometric terms (the
+    multipliers times the change of the shape functions with ``Y``) are left out: they are
+    ``O(lam dt^2 / (M h))`` against the inertia and only slow the convergence a little.
     """
     k2 = 2.0 / dt**2
-    nu = 2 * m + o
+    nu = o
+    for a in range(m):
+        nu = act[a, 2] + 1
     for i in range(nu):
         for j in range(nu):
             Jm[i, j] = 0.0
-    # compliance columns A^{-1} cbar_j of each active block's two multipliers (none for the
-    # first where g1 = 0: magnet_c)
+    # compliance columns A^{-1} cbar_j of each unknown multiplier, in Z[column - o]
     for a in range(m):
-        j = act[a]
+        j = act[a, 0]
         for comp in range(2):
-            r = 2 * a + comp
+            col = act[a, 1 + comp]
+            if col < 0:
+                continue
+            r = col - o
             for i in range(lo, hi):
                 Z[r, i] = 0.0
-            if comp == 0 and bp[j, B_ALPHA] == 0.0 and bp[j, B_BETA] == 0.0:
-                continue
             w1 = 0.5 if comp == 0 else 0.0
             scatter(Z, r, Vb, j, 0, eb, el_dofs, w1, 0.5 - w1, bp)
             scatter(Z, r, Vb, j, 1, eb, el_dofs, w1, 0.5 - w1, bp)
@@ -240,23 +283,26 @@ def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, h
     if o == 1:
         Jm[0, 0] = kY
     for a in range(m):
-        k = act[a]
+        k = act[a, 0]
+        c1, c2 = act[a, 1], act[a, 2]
         kM = k2 * bp[k, B_M]
         sK, _, _, _ = suspension(bp, st, k, dt)
         J1Y, J2Y = slopes(Fb, k, 1, bp)
-        ra = o + 2 * a
         if o == 1:
-            Jm[0, ra] = st[k, S_G1Y]
-            Jm[0, ra + 1] = st[k, S_G2Y]
-            Jm[ra, 0] = kM * J1Y
-            Jm[ra + 1, 0] = (kM + sK) * J2Y
-        for b in range(m):
-            for comp in range(2):
-                g1, g2 = contact_dot(Vb, k, 1, eb, el_dofs, Z, 2 * b + comp, bp)
-                Jm[ra, o + 2 * b + comp] = -kM * g1
-                Jm[ra + 1, o + 2 * b + comp] = -(kM + sK) * g2
-        Jm[ra, ra] -= 1.0
-        Jm[ra + 1, ra + 1] -= 1.0
+            Jm[0, c2] = st[k, S_G2Y]
+            Jm[c2, 0] = (kM + sK) * J2Y
+            if c1 >= 0:
+                Jm[0, c1] = st[k, S_G1Y]
+                Jm[c1, 0] = kM * J1Y
+        for col in range(o, nu):
+            g1, g2 = contact_dot(Vb, k, 1, eb, el_dofs, Z, col - o, bp)
+            if c1 >= 0:
+                Jm[c1, col] = -kM * g1
+            Jm[c2, col] = -(kM + sK) * g2
+        if c1 >= 0:
+            Jm[c1, c1] -= 1.0
+        Jm[c2, c2] -= 1.0
+    hold(act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, Z, Jm)
 
 
 @jit
