@@ -29,8 +29,8 @@ pair is no longer pruned. A helper that takes arrays and branches is therefore a
 compiled, and LLVM then inlines it with none (``jit_inline`` is for straight-line code or
 code that calls nothing). A helper that calls another compiled function that LLVM does not
 inline keeps the pairs of all its arrays at every call: write such code out in the kernel.
-Measured on the train step (``vsi.core.train_step``): 1460 reference-count calls a step
-with ten blocks on the span before, 61 after; 21 -> 11 us a step.
+Measured on the train step (``vsi.core.train_step``, ten magnets on a span): about 2800
+reference-count calls a step before, 170 after (counted with a breakpoint on each).
 """
 
 from numba import njit
