@@ -24,14 +24,6 @@ from .layout import B_ALPHA, B_BETA, B_POS
 
 
 @jit
-def on_guideway(bs, k, n_spans):
-    """True while block ``k`` is on a span."""
-    on = 0 <= bs[k] < n_spans
-    hold(bs)
-    return on
-
-
-@jit
 def locate_block(Y, k, iv, bp, bs, Vb, eb, span_start, h, n_el, table):
     """Shape functions of block ``k`` at the nominal position ``Y`` into ``Vb[k, iv]``."""
     e = point_basis(Y - bp[k, B_POS], bs[k], span_start, h, n_el, span_start.shape[0], table,

@@ -104,16 +104,17 @@ def fields(V, iv, e, dofs, X, r, Fs, jf):
 def combine(out, ro, V, iv, e, dofs, c0, c1, c4, d3, d4):
     """``out[ro] += c0 a_0 + c1 a_1 + c4 a_4`` and ``out[ro + 1] += d3 a_3 + d4 a_4``: the
     two rows of a Jacobian-like pair (``dphi1/dq``, ``dphi2/dq``) from field coefficients."""
-    if e >= 0:
-        for k in range(6, 10):
-            i = dofs[e, k]
-            if i >= 0:
-                out[ro, i] += c0 * V[iv, 0, k] + c1 * V[iv, 1, k]
-        for k in range(6):
-            i = dofs[e, k]
-            if i >= 0:
-                out[ro, i] += c4 * V[iv, 4, k]
-                out[ro + 1, i] += d3 * V[iv, 3, k] + d4 * V[iv, 4, k]
+    if e < 0:
+        return
+    for k in range(6, 10):
+        i = dofs[e, k]
+        if i >= 0:
+            out[ro, i] += c0 * V[iv, 0, k] + c1 * V[iv, 1, k]
+    for k in range(6):
+        i = dofs[e, k]
+        if i >= 0:
+            out[ro, i] += c4 * V[iv, 4, k]
+            out[ro + 1, i] += d3 * V[iv, 3, k] + d4 * V[iv, 4, k]
 
 
 @jit_inline
