@@ -25,9 +25,10 @@ from .layout import B_ALPHA, B_BETA, B_POS
 
 @jit
 def locate_block(Y, k, iv, bp, bs, Vb, eb, span_start, h, n_el, table):
-    """Shape functions of block ``k`` at the nominal position ``Y`` into ``Vb[k, iv]``."""
+    """Shape functions of block ``k`` at the nominal position ``Y`` into ``Vb[k, iv]`` (the
+    axial ones only where the contact reads ``u1``, ``alpha != 0``: they stay zero)."""
     e = point_basis(Y - bp[k, B_POS], bs[k], span_start, h, n_el, span_start.shape[0], table,
-                    Vb[k], iv)
+                    Vb[k], iv, bp[k, B_ALPHA] != 0.0)
     eb[k, iv] = e
     hold(bp, bs, Vb, eb, span_start, h, table)
     return e
@@ -84,14 +85,42 @@ def contact_dot(Vb, k, iv, eb, el_dofs, X, r, bp):
                     s1 += Vb[k, iv, 0, j] * X[r, i]
             s1 *= a
         b = bp[k, B_BETA]
+        if b != 0.0:  # u2_S: not read by a magnet_b or magnet_c
+            for j in range(6):
+                i = el_dofs[e, j]
+                if i >= 0:
+                    s1 += b * Vb[k, iv, 4, j] * X[r, i]
         for j in range(6):
             i = el_dofs[e, j]
             if i >= 0:
-                x = X[r, i]
-                s1 += b * Vb[k, iv, 4, j] * x
-                s2 += Vb[k, iv, 3, j] * x
+                s2 += Vb[k, iv, 3, j] * X[r, i]
     hold(Vb, eb, el_dofs, X, bp)
     return s1, s2
+
+
+@jit
+def contact_rows(out, r1, r2, f1, f2, Vb, k, iv, eb, el_dofs, X, n, c0, bp):
+    """``out[r1, c0 + r] += f1 c1_k . X[r]`` and ``out[r2, c0 + r] += f2 c2_k . X[r]`` for the
+    rows ``r < n`` of ``X`` (``r1 < 0``: no ``c1`` row): :func:`contact_dot` of many vectors
+    at once, each DOF's weights loaded once (a Jacobian's compliance block)."""
+    e = eb[k, iv]
+    if e >= 0:
+        a, b = bp[k, B_ALPHA], bp[k, B_BETA]
+        for j in range(10):
+            i = el_dofs[e, j]
+            if i < 0:
+                continue
+            if j < 6:  # quintic DOF: u2 and u2_S
+                w1, w2 = f1 * b * Vb[k, iv, 4, j], f2 * Vb[k, iv, 3, j]
+            else:  # cubic DOF: u1
+                w1, w2 = f1 * a * Vb[k, iv, 0, j], 0.0
+            if r1 >= 0 and w1 != 0.0:
+                for r in range(n):
+                    out[r1, c0 + r] += w1 * X[r, i]
+            if w2 != 0.0:
+                for r in range(n):
+                    out[r2, c0 + r] += w2 * X[r, i]
+    hold(out, Vb, eb, el_dofs, X, bp)
 
 
 @jit

@@ -172,3 +172,21 @@ V_M, V_IY, V_TR, V_RBAR, V_F1, V_F2, V_ALPHA, V_BETA, V_SO, V_WHEEL, N_VEH = ran
 (TI_STATUS, TI_NROWS, TI_T, TI_Y, TI_EXIT_SPEED, TI_E_STRUCT, TI_MIN_U2, TI_FAIL_T,
  TI_NSTEPS, TI_FAIL_CAUSE, N_TI) = range(11)
 # TI_FAIL_CAUSE: why a run DIVERGED, FAIL_* above (messages: vsi.result)
+
+# the train step's structural vectors X[r] (length n_dofs; vsi.core.train_step)
+(X_RHS,    # right-hand side of the structure's increment (N)
+ X_DQ,     # dq, the increment over the step (m, rad)
+ X_Q1,     # q1 = q + dq, the end of the step (m, rad)
+ X_QBAR,   # q_bar = q + dq / 2, the midpoint (m, rad)
+ X_MV,     # M_b qdot at the start of the step (N s)
+ X_KQ,     # K q at the start of the step (N)
+ N_X) = range(7)
+
+# the compliance window (vsi.core.window): header entries of its DOF table's last row,
+# wel[n_elements, WIN_*]
+(WIN_FIRST,  # first element of the window (1)
+ WIN_LAST,   # last element of the window (1)
+ WIN_NDOF,   # number of its DOFs, the order of S (1); 0: no window
+ WIN_AXIAL,  # 1 where the axial DOFs are in the window (a block with alpha != 0), else 0
+ WIN_ON,     # 1 where this step's factor is the window's (set by the time loop), else 0
+ ) = range(5)

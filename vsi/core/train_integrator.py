@@ -31,8 +31,9 @@ from .layout import (CONTACT_LOST, DIVERGED, EXITED, FAIL_LANDING, FAIL_NEWTON, 
                      TH_UB, TH_US, TH_VMID, TH_WDRV, TH_WEXT, TH_WIMP, TH_Y, TH_YDOT,
                      TI_E_STRUCT, TI_EXIT_SPEED, TI_FAIL_T, TI_MIN_U2, TI_NROWS, TI_NSTEPS,
                      TI_STATUS, TI_T, TI_Y, TI_FAIL_CAUSE, N_TOT, T_F1OFF, T_IY, T_MOFF,
-                     T_SM, T_TR)
+                     T_SM, T_TR, N_X, WIN_NDOF, WIN_ON, X_KQ, X_MV, X_RHS)
 from .train_step import _multipliers, project_train, suspension, train_newton
+from .window import MARGIN, MAX_DOFS, build_window, new_table, window_covers
 
 # ledger accumulators, entries of the vector ``led``
 (L_WEXT, L_WDRV, L_WIMP, L_DISS, L_DISSS, L_IMPACT, L_JUMP, L_NUMDISS, L_WNUM, N_LED) = range(10)
@@ -95,14 +96,22 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
     bs[0] = 0  # the first block stands at the start of the first span, the beam at rest
     locate_block(Y, 0, 0, bp, bs, Vb, eb, span_start, h, n_el, table)
 
-    Mv = np.zeros(n)
-    Kq = np.zeros(n)
     A_band = np.empty_like(M_band)
-    LA = np.empty_like(M_band)
+    # the step matrix's factors: [0] for the nominal step, with its compliance window,
+    # [1] for a transient one (a landing, a halving), so that neither is undone by the other
+    LF = np.empty((2, M_band.shape[0], n))
+    dt_fact = np.full(2, -1.0)
     LM = np.empty_like(M_band)
     band_cholesky(M_band, LM, lo, hi)
-    X = np.zeros((4, n))
+    X = np.zeros((N_X, n))
+    Mv, Kq = X[X_MV], X[X_KQ]  # M_b qdot and K q, kept by the loop for the next step
     Z = np.zeros((2 * n_blk, n))
+    # the window's S (vsi.core.window), for a train with inertia only
+    n_w = min(n, MAX_DOFS) if (bp[:, B_M].max() > 0.0 or bp[:, B_SK].max() > 0.0) else 1
+    Sw = np.zeros((n_w + 1, n_w))
+    wel = new_table(el_dofs.shape[0])
+    wg = np.full((2, n), -1, dtype=np.int64)
+    dt_win = 0.0  # the step size of the window's S (0: none yet)
     act = np.zeros((n_blk, 3), dtype=np.int64)
     Jm = np.zeros((2 * n_blk + 1, 2 * n_blk + 1))
     piv = np.zeros(2 * n_blk + 1, dtype=np.int64)
@@ -130,7 +139,6 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
     fail_t = np.nan
     cause = FAIL_NONE
     steps = 0
-    dt_fact = -1.0
     target = next_event(bp, bs, span_start, span_end)
 
     while status == RUNNING:
@@ -153,18 +161,31 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
             dt_prev, Y_prev = 0.0, Y
             cause = FAIL_NEWTON  # unless a break below says otherwise
             for attempt in range(60):
-                if dt != dt_fact:
+                fi = 0 if dt == dt_nom else 1  # which factor
+                if dt != dt_fact[fi]:
                     for d in range(M_band.shape[0]):
                         for j in range(lo, hi):
                             A_band[d, j] = ((2.0 / dt**2 + a0 / dt) * M_band[d, j]
                                             + (0.5 + a1 / dt) * K_band[d, j])
-                    if not band_cholesky(A_band, LA, lo, hi):
+                    if not band_cholesky(A_band, LF[fi], lo, hi):
                         cause = FAIL_NONFINITE
                         break
-                    dt_fact = dt
-                conv, it, dY, P = train_newton(dt, Y, vY, q, Mv, Kq, LA, lo, mid, hi, bp, bs,
-                                               Vb, eb, Fb, st, span_start, h, n_el, table,
-                                               el_dofs, X, Z, act, Jm, piv, du, rng, tot, opt)
+                    dt_fact[fi] = dt
+                # the compliance window serves the nominal factor only (vsi.core.window):
+                # kept, or computed again for the blocks' elements and this step size
+                wel[-1, WIN_ON] = 0
+                if fi == 0:
+                    yes, first, last, axial = window_covers(dt, dt_win, bp, eb, rng, wel)
+                    if not yes and last >= 0:
+                        build_window(LF[0], lo, mid, hi, el_dofs, first,
+                                     min(last + 1 + MARGIN, el_dofs.shape[0] - 1), axial, Sw,
+                                     wel, wg, X[X_RHS])
+                        dt_win = dt
+                    if last >= 0 and wel[-1, WIN_NDOF] > 0:
+                        wel[-1, WIN_ON] = 1
+                conv, it, dY, P = train_newton(dt, Y, vY, q, LF[fi], lo, mid, hi, bp, bs, Vb,
+                                               eb, Fb, st, span_start, h, n_el, table, el_dofs,
+                                               X, Z, Sw, wel, act, Jm, piv, du, rng, tot, opt)
                 if not conv:
                     if not np.isfinite(dY):
                         cause = FAIL_NONFINITE
@@ -350,10 +371,15 @@ def _accept(dt, dY, P, Y, q, vq, X, bp, bs, n_spans, Vb, eb, Fb, st, bh, r, led,
             if (bp[k, B_WHEEL] > 0.5 and static != 0.0 and -l2 / static < 0.0
                     and np.isnan(st[k, S_LOST])):
                 st[k, S_LOST] = Y + 0.5 * dY - bp[k, B_POS]
+            # the end of the step becomes its start: the shape functions' nonzero blocks
+            # (axial fields on DOFs 6..9, bending fields on 0..5; kinematics.point_basis)
             for f in range(6):
                 Fb[k, 0, f] = Fb[k, 1, f]
-                for j in range(10):
+            for f in range(3):
+                for j in range(6, 10):
                     Vb[k, 0, f, j] = Vb[k, 1, f, j]
+                for j in range(6):
+                    Vb[k, 0, 3 + f, j] = Vb[k, 1, 3 + f, j]
             eb[k, 0] = eb[k, 1]
     led[L_WEXT] += dW
     if prescribed:

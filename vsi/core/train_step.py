@@ -21,8 +21,9 @@ and sprung masses, which move with ``Ydot``). Blocks without a mass or a suspens
 ``lam_k = -F_k``; blocks on the rigid approach or departure only add their mass to the ``Y``
 row. Newton runs on ``u = (dY, lam of the blocks with inertia on the guideway)``: each
 iteration is one banded solve for ``dq`` and the fields at every block; the Jacobian, formed
-once per step (chord Newton), needs the structure's compliance ``c_k^T A^{-1} cbar_j``, two
-banded solves per block. The energy identity of the midpoint rule holds block by block, so the
+once per step (chord Newton), needs the structure's compliance ``c_k^T A^{-1} cbar_j``: a
+few products with ``A^{-1}`` kept on the elements under the train (:mod:`vsi.core.window`),
+or one banded solve per unknown where that window does not serve the step. The energy identity of the midpoint rule holds block by block, so the
 discrete energy balance closes to the Newton tolerance (the suspensions' springs are
 quadratic, so their midpoint force is their exact discrete gradient).
 """
@@ -30,12 +31,13 @@ quadratic, so their midpoint force is their exact discrete gradient).
 import numpy as np
 
 from ._jit import hold, jit
-from .banded import band_matvec, band_solve, band_solve_split
-from .blocks import block_fields, contact_dot, contact_functions, locate_block, scatter, slopes
+from .banded import U, band_matvec, band_solve, band_solve_split
+from .blocks import (block_fields, contact_dot, contact_functions, contact_rows, locate_block,
+                     scatter, slopes)
 from .dense import lu_factor, lu_solve
 from .layout import (B_ALPHA, B_BETA, B_F1, B_F2, B_IY, B_M, B_SC, B_SF, B_SK, B_SM, O_LSCALE, O_MAXIT, O_PRESCRIBED, O_QSCALE, O_TOL, O_V0, O_YSCALE, S_G1Y, S_G2Y,
                      S_G1, S_L1, S_L2, S_VY1, S_VY2, S_VZ, S_G2, S_Z, T_F1OFF, T_IY, T_MOFF, T_SM,
-                     T_TR)
+                     T_TR, WIN_FIRST, WIN_LAST, WIN_NDOF, WIN_ON, X_KQ, X_MV)
 
 
 # the round-off of a block's position relative to the structure's deflection scale
@@ -69,16 +71,19 @@ def has_inertia(bp, k):
 
 
 @jit
-def train_newton(dt, Y, vY, q, Mv, Kq, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_start, h,
-                 n_el, table, el_dofs, X, Z, act, Jm, piv, du, rng, tot, opt):
+def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_start, h, n_el,
+                 table, el_dofs, X, Z, Sw, wel, act, Jm, piv, du, rng, tot, opt):
     """Newton iterations of one step from ``(Y, vY, q)`` and the blocks' state ``st``.
 
-    ``Mv = M_b qdot``, ``Kq = K q``; ``LA``: the banded factor of the step's matrix ``A`` on the
-    DOF block ``[lo, hi)`` (split at ``mid``). Work arrays: ``X`` four rows of length
-    ``n_dofs`` (right-hand side, ``dq``, ``q1``, ``q_bar``), ``Z`` ``2 n_blocks`` rows (the
-    columns ``A^{-1} cbar_j``), ``act`` (``n_blocks x 3``, int: the unknowns' map of
-    :func:`_unknowns`), ``Jm`` the dense Jacobian (``2 n_blocks + 1`` square), its pivots
-    ``piv`` and ``du`` (``2 n_blocks + 1``: the residuals, then the corrections); ``rng``, ``tot``: the blocks on the guideway and the totals of
+    ``LA``: the banded factor of the step's matrix ``A`` on the DOF block ``[lo, hi)`` (split
+    at ``mid``). ``X``: the structural vectors (rows ``X_*`` of :mod:`vsi.core.layout`; ``M_b
+    qdot`` and ``K q`` given, the others work rows). Work arrays: ``Z`` ``2 n_blocks`` rows
+    (the columns ``A^{-1} cbar_j``), ``Sw`` and ``wel`` the compliance window of
+    :mod:`vsi.core.window` (used where the time loop has set it on for this factor), ``act``
+    (``n_blocks x 3``, int: the unknowns' map of :func:`_unknowns`), ``Jm`` the dense
+    Jacobian (``2 n_blocks + 1`` square), its pivots ``piv`` and ``du`` (``2 n_blocks + 1``:
+    the residuals, then the corrections); ``rng``, ``tot``: the blocks on the guideway and
+    the totals of
     :mod:`vsi.core.layout` (``T_*``; the blocks on rigid ground enter only through them, so a
     block on the approach or departure costs nothing). The Jacobian is formed once per step
     (a Jacobian kept from the step before, whose blocks have moved on by a 128th of an
@@ -115,7 +120,7 @@ def train_newton(dt, Y, vY, q, Mv, Kq, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, 
         Y1 = Y + dY
         # the structure's increment under the current multipliers
         for i in range(lo, hi):
-            X[0, i] = c_v * Mv[i] - Kq[i]
+            X[0, i] = c_v * X[X_MV, i] - X[X_KQ, i]
         for k in range(k_lo, k_hi):
             if it == 0 or not prescribed:  # prescribed: Y1, and the blocks' points, fixed
                 locate_block(Y1, k, 1, bp, bs, Vb, eb, span_start, h, n_el, table)
@@ -178,7 +183,7 @@ def train_newton(dt, Y, vY, q, Mv, Kq, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, 
             break
         if it == 0:
             _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, hi, Z,
-                      Jm)
+                      Sw, wel, Jm)
             if not lu_factor(Jm, nu, piv):
                 conv = False
                 break
@@ -210,7 +215,7 @@ def train_newton(dt, Y, vY, q, Mv, Kq, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, 
         conv = abs(dYc) <= tol * Y_scale and big_l <= 1.0
     # one exit, where every array dies: the step is a leaf (all its helpers inlined), so
     # its reference counts are pruned (vsi.core._jit)
-    hold(q, Mv, Kq, LA, bp, bs, Vb, eb, Fb, st, span_start, h, table, el_dofs, X, Z, act, Jm,
+    hold(q, LA, bp, bs, Vb, eb, Fb, st, span_start, h, table, el_dofs, X, Z, Sw, wel, act, Jm,
          piv, du, rng, tot, opt)
     return conv, it, dY, P
 
@@ -251,13 +256,16 @@ def _multipliers(bp, st, k):
 
 
 @jit
-def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, hi, Z, Jm):
+def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, hi, Z, Sw, wel,
+              Jm):
     """The chord Jacobian of :func:`train_newton` in ``Jm[:nu, :nu]``.
 
     Rows and columns: the ``Y`` row (free motion; ``kY`` its stiffness), then the unknown
     multipliers of the active blocks (``act``, :func:`_unknowns`). The geometric terms (the
     multipliers times the change of the shape functions with ``Y``) are left out: they are
     ``O(lam dt^2 / (M h))`` against the inertia and only slow the convergence a little.
+    The compliance columns ``A^{-1} cbar_j`` come from the window ``S`` where it serves the
+    step (:mod:`vsi.core.window`; in the window's indices), else from banded solves.
     """
     k2 = 2.0 / dt**2
     nu = o
@@ -266,6 +274,15 @@ def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, h
     for i in range(nu):
         for j in range(nu):
             Jm[i, j] = 0.0
+    n_el = el_dofs.shape[0]
+    # the window serves the step if it is this factor's and holds every block's element
+    on = wel[n_el, WIN_ON] == 1
+    for a in range(m):
+        for iv in range(2):
+            e = eb[act[a, 0], iv]
+            on = on and wel[n_el, WIN_FIRST] <= e <= wel[n_el, WIN_LAST]
+    n_w = U(wel[n_el, WIN_NDOF])
+    wr = Sw.shape[0] - 1  # the work row
     # compliance columns A^{-1} cbar_j of each unknown multiplier, in Z[column - o]
     for a in range(m):
         j = act[a, 0]
@@ -274,12 +291,30 @@ def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, h
             if col < 0:
                 continue
             r = col - o
-            for i in range(lo, hi):
-                Z[r, i] = 0.0
             w1 = 0.5 if comp == 0 else 0.0
-            scatter(Z, r, Vb, j, 0, eb, el_dofs, w1, 0.5 - w1, bp)
-            scatter(Z, r, Vb, j, 1, eb, el_dofs, w1, 0.5 - w1, bp)
-            band_solve_split(LA, Z[r], Z[r], lo, mid, hi)
+            if on:
+                # cbar_j in the window's indices, then S cbar_j over its nonzeros (the DOFs of
+                # the block's one or two elements; each is cleared once taken)
+                scatter(Sw, wr, Vb, j, 0, eb, wel, w1, 0.5 - w1, bp)
+                scatter(Sw, wr, Vb, j, 1, eb, wel, w1, 0.5 - w1, bp)
+                for i in range(U(0), n_w):
+                    Z[r, i] = 0.0
+                for iv in range(2):
+                    e = eb[j, iv]
+                    for jj in range(10):
+                        b = wel[e, jj]
+                        if b < 0 or Sw[wr, b] == 0.0:
+                            continue
+                        w = Sw[wr, b]
+                        Sw[wr, b] = 0.0
+                        for i in range(U(0), n_w):
+                            Z[r, i] += w * Sw[b, i]
+            else:
+                for i in range(lo, hi):
+                    Z[r, i] = 0.0
+                scatter(Z, r, Vb, j, 0, eb, el_dofs, w1, 0.5 - w1, bp)
+                scatter(Z, r, Vb, j, 1, eb, el_dofs, w1, 0.5 - w1, bp)
+                band_solve_split(LA, Z[r], Z[r], lo, mid, hi)
     if o == 1:
         Jm[0, 0] = kY
     for a in range(m):
@@ -294,15 +329,15 @@ def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, h
             if c1 >= 0:
                 Jm[0, c1] = st[k, S_G1Y]
                 Jm[c1, 0] = kM * J1Y
-        for col in range(o, nu):
-            g1, g2 = contact_dot(Vb, k, 1, eb, el_dofs, Z, col - o, bp)
-            if c1 >= 0:
-                Jm[c1, col] = -kM * g1
-            Jm[c2, col] = -(kM + sK) * g2
+        # the block's rows of the compliance block, from the columns in Z
+        if on:
+            contact_rows(Jm, c1, c2, -kM, -(kM + sK), Vb, k, 1, eb, wel, Z, nu - o, o, bp)
+        else:
+            contact_rows(Jm, c1, c2, -kM, -(kM + sK), Vb, k, 1, eb, el_dofs, Z, nu - o, o, bp)
         if c1 >= 0:
             Jm[c1, c1] -= 1.0
         Jm[c2, c2] -= 1.0
-    hold(act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, Z, Jm)
+    hold(act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, Z, Sw, wel, Jm)
 
 
 @jit
