@@ -23,8 +23,8 @@ from .blocks import block_fields, locate_block, next_event, position
 from .integrator import _grow, _min_deflection, span_step
 from .landing import ACCEPT, MISSED, first_step, halve, land
 from .layout import (CONTACT_LOST, DIVERGED, EXITED, FAIL_LANDING, FAIL_NEWTON, FAIL_NONE,
-                     FAIL_NONFINITE, RUNNING, STALLED, TIME_LIMIT, B_F1, B_F2, B_IY, B_M, B_POS, B_SC, B_SF, B_SK, B_SM, B_TR,
-                     B_WHEEL, N_BS, N_TH, N_TI, O_DT, O_DTAX, O_MAXSTEPS, O_PRESCRIBED, O_SPE,
+                     FAIL_NONFINITE, RUNNING, STALLED, TIME_LIMIT, B_F1, B_F2, B_IY, B_M, B_POS,
+                     B_SC, B_SF, B_SK, B_SM, B_TR, B_WHEEL, N_BS, N_TH, N_TI, O_DT, O_DTAX, O_MAXSTEPS, O_PRESCRIBED, O_SPE,
                      O_STOPLOSS, O_TMAX, O_V0, O_YSCALE, S_AZ, S_IMP, S_L1, S_L2, S_LOST,
                      S_VY1, S_VY2, S_VZ, S_G1, S_G2, S_Z, TH_DISS, TH_DISSS, TH_IMPACT,
                      TH_ITER, TH_JUMP, TH_KB, TH_KS, TH_KV, TH_NON, TH_NUMDISS, TH_P, TH_T,

@@ -23,9 +23,10 @@ row. Newton runs on ``u = (dY, lam of the blocks with inertia on the guideway)``
 iteration is one banded solve for ``dq`` and the fields at every block; the Jacobian, formed
 once per step (chord Newton), needs the structure's compliance ``c_k^T A^{-1} cbar_j``: a
 few products with ``A^{-1}`` kept on the elements under the train (:mod:`vsi.core.window`),
-or one banded solve per unknown where that window does not serve the step. The energy identity of the midpoint rule holds block by block, so the
-discrete energy balance closes to the Newton tolerance (the suspensions' springs are
-quadratic, so their midpoint force is their exact discrete gradient).
+or one banded solve per unknown where that window does not serve the step. The energy
+identity of the midpoint rule holds block by block, so the discrete energy balance closes to
+the Newton tolerance (the suspensions' springs are quadratic, so their midpoint force is
+their exact discrete gradient).
 """
 
 import numpy as np
@@ -35,8 +36,9 @@ from .banded import U, band_matvec, band_solve, band_solve_split
 from .blocks import (block_fields, contact_dot, contact_functions, contact_rows, locate_block,
                      scatter, slopes)
 from .dense import lu_factor, lu_solve
-from .layout import (B_ALPHA, B_BETA, B_F1, B_F2, B_IY, B_M, B_SC, B_SF, B_SK, B_SM, O_LSCALE, O_MAXIT, O_PRESCRIBED, O_QSCALE, O_TOL, O_V0, O_YSCALE, S_G1Y, S_G2Y,
-                     S_G1, S_L1, S_L2, S_VY1, S_VY2, S_VZ, S_G2, S_Z, T_F1OFF, T_IY, T_MOFF, T_SM,
+from .layout import (B_ALPHA, B_BETA, B_F1, B_F2, B_IY, B_M, B_SC, B_SF, B_SK, B_SM, O_LSCALE,
+                     O_MAXIT, O_PRESCRIBED, O_QSCALE, O_TOL, O_V0, O_YSCALE, S_G1, S_G1Y, S_G2,
+                     S_G2Y, S_L1, S_L2, S_VY1, S_VY2, S_VZ, S_Z, T_F1OFF, T_IY, T_MOFF, T_SM,
                      T_TR, WIN_FIRST, WIN_LAST, WIN_NDOF, WIN_ON, X_KQ, X_MV)
 
 
@@ -93,8 +95,8 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
     Converged when the last corrections of ``dY`` and of the multipliers are below ``tol``
     times their scales; the state is then evaluated once more, at the corrected values (the
     ``Y`` row's residual is its stiffness ``2 I_Y / dt^2`` times the correction, which only
-    that evaluation makes small enough for the energy balance). On return ``X[1]`` holds ``dq``, ``Vb[:, 1]``, ``eb[:, 1]`` and ``Fb[:, 1..3]``
-    the end of the step, ``st[:, S_L*]`` the multipliers the structure felt and
+    that evaluation makes small enough for the energy balance). On return ``X[1]`` holds
+    ``dq``, ``Vb[:, 1]``, ``eb[:, 1]`` and ``Fb[:, 1..3]`` the end of the step, ``st[:, S_L*]`` the multipliers the structure felt and
     ``st[:, S_G*Y]`` the discrete derivatives. Returns ``(converged, corrections, dY, P)``;
     ``P`` is the drive force the prescribed motion needs (the ``Y`` row's residual; 0 under
     free motion).
