@@ -13,11 +13,15 @@ import numpy as np
 import pytest
 
 import vsi
-from vsi import Train, Vehicle
+from vsi import Suspension, Train, Vehicle
 from vsi.core import layout
 from vsi.core.banded import band_cholesky
+from vsi.core.blocks import block_fields, locate_block
+from vsi.core.train_step import _jacobian, _unknowns
 from vsi.core.window import build_window, new_table, window_covers
 from vsi.fem.assembly import assemble, band_to_dense
+from vsi.fem.shape import contact_table
+from vsi.simulate_train import block_matrix
 
 DT = 2e-4  # s
 
@@ -73,14 +77,36 @@ def test_window_is_the_inverse_on_its_dofs(layout_name, axial):
                                atol=1e-12 * np.abs(expected).max())
 
 
-def test_a_new_window_forgets_the_old_one():
-    mesh, _, L, split = _step_matrix("continuous")
-    _, _, wel = _build(mesh, L, split, 2, 6, True)
-    ok, _, wel = _build(mesh, L, split, 9, 12, False, wel=wel)
-    assert ok
+def _check_inverse(mesh, A, Sw, wel):
+    """S against the dense inverse, through the window's DOF table."""
     n_el = mesh.el_dofs.shape[0]
-    assert np.all(wel[:9] == -1) and np.all(wel[13:n_el] == -1)
-    assert np.all(wel[9:13, 6:] == -1)  # no axial DOFs this time
+    n_w = wel[n_el, layout.WIN_NDOF]
+    to_global = np.full(n_w, -1)
+    for e in range(n_el):
+        for j in range(10):
+            if wel[e, j] >= 0:
+                to_global[wel[e, j]] = mesh.el_dofs[e, j]
+    expected = np.linalg.inv(A)[np.ix_(to_global, to_global)]
+    np.testing.assert_allclose(Sw[:n_w, :n_w], expected, rtol=1e-9,
+                               atol=1e-12 * np.abs(expected).max())
+
+
+def test_a_new_window_forgets_the_old_one():
+    """Overlapping windows (the train moving on), a refused one between them."""
+    mesh, A, L, split = _step_matrix("continuous")
+    n_el = mesh.el_dofs.shape[0]
+    _, _, wel = _build(mesh, L, split, 2, 8, True)
+    ok, Sw, wel = _build(mesh, L, split, 5, 12, False, wel=wel)
+    assert ok
+    assert np.all(wel[:5] == -1) and np.all(wel[13:n_el] == -1)
+    assert np.all(wel[5:13, 6:] == -1)  # no axial DOFs this time
+    assert np.all(wel[5:13, :6][mesh.el_dofs[5:13, :6] >= 0] >= 0)
+    _check_inverse(mesh, A, Sw, wel)
+    ok, _, wel = _build(mesh, L, split, 0, 15, True, cap=20, wel=wel)
+    assert not ok and np.all(wel[:n_el] == -1)
+    ok, Sw, wel = _build(mesh, L, split, 6, 9, True, wel=wel)
+    assert ok and np.all(wel[:6] == -1) and np.all(wel[10:n_el] == -1)
+    _check_inverse(mesh, A, Sw, wel)
 
 
 def test_a_window_too_large_for_its_storage_is_refused():
@@ -94,7 +120,6 @@ def test_a_window_too_large_for_its_storage_is_refused():
 
 def test_when_a_window_serves_a_step():
     mesh, _, L, split = _step_matrix("continuous")
-    n_el = mesh.el_dofs.shape[0]
     _, _, wel = _build(mesh, L, split, 3, 8, False)
     bp = np.zeros((3, layout.N_BP))
     bp[:, layout.B_M] = 1000.0
@@ -109,7 +134,66 @@ def test_when_a_window_serves_a_step():
     assert window_covers(DT, DT, bp, eb, rng, wel) == (False, 3, 7, True)
     bp[:, layout.B_M] = 0.0  # massless forces: no window needed
     assert window_covers(DT, DT, bp, eb, rng, wel)[2] == -1
-    assert wel[n_el, layout.WIN_NDOF] > 0
+
+
+@pytest.mark.parametrize("layout_name", ["simply_supported", "continuous"])
+def test_the_jacobian_from_the_window_is_the_one_from_banded_solves(layout_name):
+    """The same state, the chord Jacobian of the train step with its compliance columns from
+    the window and from banded solves over the structure (the path the window replaces):
+    a magnet, a sprung magnet, a wheel (which reads the axial DOFs) and a massless force,
+    the end points of the step in different elements. With a window whose ``S`` is zero the
+    compliance block must change: the window's path is the one taken."""
+    mesh, _, L, split = _step_matrix(layout_name)
+    n, n_el = mesh.n_dofs, mesh.el_dofs.shape[0]
+    train = Train([Vehicle(model="magnet_c", mass=3000.0, force_y=-60e3),
+                   Vehicle(model="magnet_c", mass=2000.0, force_y=-50e3),
+                   Vehicle(model="wheel", mass=1500.0, force_y=-150e3, rotary_inertia=60.0,
+                           wheel_radius=0.45, offset=0.5),
+                   Vehicle(model="force", mass=0.0, force_y=-50e3)],
+                  [0.0, 1.4, 2.9, 4.3],
+                  suspensions=[None, Suspension(mass=4000.0, stiffness=2e6, damping=3e4,
+                                                force_y=-40e3), None, None])
+    bp = block_matrix(train)
+    n_blk = train.n_blocks
+    table = contact_table(mesh.h)
+    bs = np.zeros(n_blk, dtype=np.int64)  # every block on span 0
+    Vb = np.zeros((n_blk, 2, 6, 10))
+    eb = np.full((n_blk, 2), -1, dtype=np.int64)
+    Y0, dY = 10.45, 0.1  # element length 1.5 m: the first block crosses a node
+    for k in range(n_blk):
+        locate_block(Y0, k, 0, bp, bs, Vb, eb, mesh.span_start, mesh.h, 8, table)
+        locate_block(Y0 + dY, k, 1, bp, bs, Vb, eb, mesh.span_start, mesh.h, 8, table)
+    assert eb[0, 0] != eb[0, 1]
+    rng_ = np.random.default_rng(7)
+    X = rng_.normal(scale=1e-3, size=(3, n))
+    Fb = np.zeros((n_blk, 5, 6))
+    for k in range(n_blk):
+        block_fields(k, 1, Vb, eb, mesh.el_dofs, X, 2, Fb, 1)
+    st = np.zeros((n_blk, layout.N_BS))
+    st[:, layout.S_G1Y], st[:, layout.S_G2Y] = 1.0, 1e-3
+    act = np.zeros((n_blk, 3), dtype=np.int64)
+    m, nu = _unknowns(bp, 0, n_blk, 1, act)
+    assert (m, nu) == (3, 5)  # Y, lam2 of the magnets, lam1 and lam2 of the wheel
+    ok, Sw, wel = _build(mesh, L, split, eb[:, 0].min(), eb[:, 1].max() + 1, True)
+    assert ok
+    Sw[-1] = 0.0  # the work row
+
+    def jacobian(on, S):
+        wel[n_el, layout.WIN_ON] = on
+        Jm = np.zeros((2 * n_blk + 1, 2 * n_blk + 1))
+        Z = np.zeros((2 * n_blk, n))
+        _jacobian(DT, 1e12, m, 1, act, bp, bs, Vb, eb, Fb, st, mesh.el_dofs, L, 0, split, n,
+                  Z, S, wel, Jm)
+        assert np.all(S[-1] == 0.0)  # the work row left clean
+        return Jm[:nu, :nu]
+
+    direct = jacobian(0, Sw)
+    window = jacobian(1, Sw)
+    np.testing.assert_allclose(window, direct, rtol=1e-9, atol=1e-9 * np.abs(direct).max())
+    # the compliance block matters: -1 on the diagonal plus kM c^T A^-1 c of order one
+    assert np.abs(direct[1:, 1:] + np.eye(nu - 1)).max() > 0.1
+    zero = np.zeros_like(Sw)
+    assert not np.allclose(jacobian(1, zero), direct, rtol=1e-3)
 
 
 @pytest.mark.parametrize("model", ["magnet_c", "wheel"])
@@ -129,4 +213,9 @@ def test_a_train_converges_as_with_exact_compliances(model):
     assert r.status == "exited"
     it = r.history["newton_iterations"].to_numpy()
     assert np.max(it) <= (2 if model == "magnet_c" else 3)
+    # and no step was halved (a halved step is redone without the window): every step
+    # but the landings on changes of kinematics (a few per block) has the given size
+    steps = np.diff(r.history["t"].to_numpy())
+    steps = steps[steps > 0.0]
+    assert np.sum(np.abs(steps - 5e-5) > 1e-12) <= 4 * 10
     assert r.summary["energy_residual"] < 1e-11

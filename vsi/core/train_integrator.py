@@ -112,6 +112,8 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
     wel = new_table(el_dofs.shape[0])
     wg = np.full((2, n), -1, dtype=np.int64)
     dt_win = 0.0  # the step size of the window's S (0: none yet)
+    dt_fail = 0.0  # the step size and the blocks on the guideway of a window too large
+    rng_fail = np.full(2, -1, dtype=np.int64)
     act = np.zeros((n_blk, 3), dtype=np.int64)
     Jm = np.zeros((2 * n_blk + 1, 2 * n_blk + 1))
     piv = np.zeros(2 * n_blk + 1, dtype=np.int64)
@@ -163,6 +165,7 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
             for attempt in range(60):
                 fi = 0 if dt == dt_nom else 1  # which factor
                 if dt != dt_fact[fi]:
+                    dt_fact[fi] = -1.0  # until the new factor is complete
                     for d in range(M_band.shape[0]):
                         for j in range(lo, hi):
                             A_band[d, j] = ((2.0 / dt**2 + a0 / dt) * M_band[d, j]
@@ -176,10 +179,15 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
                 wel[-1, WIN_ON] = 0
                 if fi == 0:
                     yes, first, last, axial = window_covers(dt, dt_win, bp, eb, rng, wel)
-                    if not yes and last >= 0:
-                        build_window(LF[0], lo, mid, hi, el_dofs, first,
-                                     min(last + 1 + MARGIN, el_dofs.shape[0] - 1), axial, Sw,
-                                     wel, wg, X[X_RHS])
+                    tried = dt == dt_fail and rng[0] == rng_fail[0] and rng[1] == rng_fail[1]
+                    if not yes and last >= 0 and not tried:
+                        if not build_window(LF[0], lo, mid, hi, el_dofs, first,
+                                            min(last + 1 + MARGIN, el_dofs.shape[0] - 1), axial,
+                                            Sw, wel, wg, X[X_RHS]):
+                            # more DOFs under the train than the window holds: not tried
+                            # again before the step size or the blocks on the guideway change
+                            dt_fail = dt
+                            rng_fail[0], rng_fail[1] = rng[0], rng[1]
                         dt_win = dt
                     if last >= 0 and wel[-1, WIN_NDOF] > 0:
                         wel[-1, WIN_ON] = 1
