@@ -20,7 +20,16 @@ guideway), ``Fb[k, r, f]`` field values (rows: 0 start with ``q0``, 1 end with `
 
 from ._jit import hold, jit
 from .kinematics import fields, point_basis
-from .layout import B_ALPHA, B_BETA, B_POS
+from .layout import B_ALPHA, B_BETA, B_M, B_POS, B_SK
+
+
+@jit
+def has_inertia(bp, k):
+    """Block ``k`` resists the guideway's motion: it has a mass or a suspension (its
+    multipliers are unknowns of the step; a massless force's are its loads)."""
+    yes = bp[k, B_M] > 0.0 or bp[k, B_SK] > 0.0
+    hold(bp)
+    return yes
 
 
 @jit

@@ -19,7 +19,7 @@ import numpy as np
 
 from ._jit import jit
 from .banded import band_cholesky, band_pair_matvec, band_quadratic, tail_bandwidth
-from .blocks import block_fields, locate_block, next_event, position
+from .blocks import block_fields, has_inertia, locate_block, next_event, position
 from .integrator import _grow, _min_deflection, span_step
 from .landing import ACCEPT, MISSED, first_step, halve, land
 from .layout import (CONTACT_LOST, DIVERGED, EXITED, FAIL_LANDING, FAIL_NEWTON, FAIL_NONE,
@@ -31,7 +31,7 @@ from .layout import (CONTACT_LOST, DIVERGED, EXITED, FAIL_LANDING, FAIL_NEWTON, 
                      TH_UB, TH_US, TH_VMID, TH_WDRV, TH_WEXT, TH_WIMP, TH_Y, TH_YDOT,
                      TI_E_STRUCT, TI_EXIT_SPEED, TI_FAIL_T, TI_MIN_U2, TI_NROWS, TI_NSTEPS,
                      TI_STATUS, TI_T, TI_Y, TI_FAIL_CAUSE, N_TOT, T_F1OFF, T_IY, T_MOFF,
-                     T_SM, T_TR, N_X, WIN_NDOF, WIN_ON, X_KQ, X_MV, X_RHS)
+                     T_SM, T_TR, N_X, WIN_NDOF, WIN_ON, X_DQ, X_KQ, X_MV, X_RHS)
 from .train_step import _multipliers, project_train, suspension, train_newton
 from .window import MARGIN, MAX_DOFS, build_window, new_table, window_covers
 
@@ -107,7 +107,10 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
     Mv, Kq = X[X_MV], X[X_KQ]  # M_b qdot and K q, kept by the loop for the next step
     Z = np.zeros((2 * n_blk, n))
     # the window's S (vsi.core.window), for a train with inertia only
-    n_w = min(n, MAX_DOFS) if (bp[:, B_M].max() > 0.0 or bp[:, B_SK].max() > 0.0) else 1
+    n_w = 1
+    for k in range(n_blk):
+        if has_inertia(bp, k):
+            n_w = min(n, MAX_DOFS)
     Sw = np.zeros((n_w + 1, n_w))
     wel = new_table(el_dofs.shape[0])
     wg = np.full((2, n), -1, dtype=np.int64)
@@ -221,18 +224,18 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
             n_on = _accept(dt, dY, P, Y, q, vq, X, bp, bs, n_spans, Vb, eb, Fb, st, bh, nrow,
                            led, prescribed, rng, tot, sprung)
             if damped:
-                led[L_DISS] += (a0 * band_quadratic(M_band, X[1], lo, hi)
-                                + a1 * band_quadratic(K_band, X[1], lo, hi)) / dt
+                led[L_DISS] += (a0 * band_quadratic(M_band, X[X_DQ], lo, hi)
+                                + a1 * band_quadratic(K_band, X[X_DQ], lo, hi)) / dt
             # the deck's filtered acceleration over the step, from the change of qdot
             c_v = 2.0 / dt
             for s in range(n_spans):
                 a_s = 0.0
                 for i in range(acc_rng[s, 0], acc_rng[s, 1]):
-                    a_s += R_acc[s, i] * (c_v * X[1, i] - 2.0 * vq[i])
+                    a_s += R_acc[s, i] * (c_v * X[X_DQ, i] - 2.0 * vq[i])
                 acc[s] = a_s / dt
             for i in range(lo, hi):
-                vq[i] = c_v * X[1, i] - vq[i]
-                q[i] += X[1, i]
+                vq[i] = c_v * X[X_DQ, i] - vq[i]
+                q[i] += X[X_DQ, i]
             vmid = dY / dt
             t_mid, Y_mid = t + 0.5 * dt, Y + 0.5 * dY
             Y, vY, t = Y + dY, (v0 if prescribed else 2.0 * dY / dt - vY), t + dt
@@ -337,7 +340,7 @@ def _initial_state(bp, v0):
 @jit
 def _accept(dt, dY, P, Y, q, vq, X, bp, bs, n_spans, Vb, eb, Fb, st, bh, r, led, prescribed,
             rng, tot, sprung):
-    """Accept a converged step (``X[1] = dq``) for the blocks: their new positions and
+    """Accept a converged step (``X[X_DQ] = dq``) for the blocks: their new positions and
     velocities, the suspensions' update, the work of the applied forces and torques, the
     dashpots' dissipation, the contact forces of row ``r`` of ``bh`` (NaN already off the
     guideway) and losses of contact. The blocks on rigid ground (outside ``rng``) enter the

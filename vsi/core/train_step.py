@@ -33,13 +33,14 @@ import numpy as np
 
 from ._jit import hold, jit
 from .banded import U, band_matvec, band_solve, band_solve_split
-from .blocks import (block_fields, contact_dot, contact_functions, contact_rows, locate_block,
-                     scatter, slopes)
+from .blocks import (block_fields, contact_dot, contact_functions, contact_rows, has_inertia,
+                     locate_block, scatter, slopes)
 from .dense import lu_factor, lu_solve
 from .layout import (B_ALPHA, B_BETA, B_F1, B_F2, B_IY, B_M, B_SC, B_SF, B_SK, B_SM, O_LSCALE,
                      O_MAXIT, O_PRESCRIBED, O_QSCALE, O_TOL, O_V0, O_YSCALE, S_G1, S_G1Y, S_G2,
                      S_G2Y, S_L1, S_L2, S_VY1, S_VY2, S_VZ, S_Z, T_F1OFF, T_IY, T_MOFF, T_SM,
-                     T_TR, WIN_FIRST, WIN_LAST, WIN_NDOF, WIN_ON, X_KQ, X_MV)
+                     T_TR, WIN_FIRST, WIN_LAST, WIN_NDOF, WIN_ON, X_DQ, X_KQ, X_MV, X_Q1,
+                     X_QBAR, X_RHS)
 
 
 # the round-off of a block's position relative to the structure's deflection scale
@@ -65,14 +66,6 @@ def suspension(bp, st, k, dt):
 
 
 @jit
-def has_inertia(bp, k):
-    """Block ``k`` resists the guideway's motion: it has a mass or a suspension."""
-    yes = bp[k, B_M] > 0.0 or bp[k, B_SK] > 0.0
-    hold(bp)
-    return yes
-
-
-@jit
 def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_start, h, n_el,
                  table, el_dofs, X, Z, Sw, wel, act, Jm, piv, du, rng, tot, opt):
     """Newton iterations of one step from ``(Y, vY, q)`` and the blocks' state ``st``.
@@ -95,7 +88,7 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
     Converged when the last corrections of ``dY`` and of the multipliers are below ``tol``
     times their scales; the state is then evaluated once more, at the corrected values (the
     ``Y`` row's residual is its stiffness ``2 I_Y / dt^2`` times the correction, which only
-    that evaluation makes small enough for the energy balance). On return ``X[1]`` holds
+    that evaluation makes small enough for the energy balance). On return ``X[X_DQ]`` holds
     ``dq``, ``Vb[:, 1]``, ``eb[:, 1]`` and ``Fb[:, 1..3]`` the end of the step, ``st[:, S_L*]`` the multipliers the structure felt and
     ``st[:, S_G*Y]`` the discrete derivatives. Returns ``(converged, corrections, dY, P)``;
     ``P`` is the drive force the prescribed motion needs (the ``Y`` row's residual; 0 under
@@ -122,34 +115,34 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
         Y1 = Y + dY
         # the structure's increment under the current multipliers
         for i in range(lo, hi):
-            X[0, i] = c_v * X[X_MV, i] - X[X_KQ, i]
+            X[X_RHS, i] = c_v * X[X_MV, i] - X[X_KQ, i]
         for k in range(k_lo, k_hi):
             if it == 0 or not prescribed:  # prescribed: Y1, and the blocks' points, fixed
                 locate_block(Y1, k, 1, bp, bs, Vb, eb, span_start, h, n_el, table)
             l1, l2 = _multipliers(bp, st, k)
-            scatter(X, 0, Vb, k, 0, eb, el_dofs, -0.5 * l1, -0.5 * l2, bp)
-            scatter(X, 0, Vb, k, 1, eb, el_dofs, -0.5 * l1, -0.5 * l2, bp)
-        band_solve_split(LA, X[0], X[1], lo, mid, hi)
+            scatter(X, X_RHS, Vb, k, 0, eb, el_dofs, -0.5 * l1, -0.5 * l2, bp)
+            scatter(X, X_RHS, Vb, k, 1, eb, el_dofs, -0.5 * l1, -0.5 * l2, bp)
+        band_solve_split(LA, X[X_RHS], X[X_DQ], lo, mid, hi)
         for i in range(lo, hi):
-            X[2, i] = q[i] + X[1, i]
-            X[3, i] = q[i] + 0.5 * X[1, i]
+            X[X_Q1, i] = q[i] + X[X_DQ, i]
+            X[X_QBAR, i] = q[i] + 0.5 * X[X_DQ, i]
         # residuals: the Y row and, for the blocks with inertia, lam(positions) - lam
         RY = kI * (dY - dt * vY) - FY
         kY = kI
         a = 0
         for k in range(k_lo, k_hi):
-            block_fields(k, 1, Vb, eb, el_dofs, X, 2, Fb, 1)
-            # G_kY of the linear contact functions: the secant of c_k(S) . q_bar (X[3])
+            block_fields(k, 1, Vb, eb, el_dofs, X, X_Q1, Fb, 1)
+            # G_kY of the linear contact functions: the secant of c_k(S) . q_bar
             # over the step, or its midpoint derivative (the fields in rows 2 and 3 of Fb)
             # where the step hardly moves (written out here: a helper function that calls
             # others keeps the reference counts of its arrays, vsi.core._jit)
             if abs(dY) >= dY_small:
-                g1a, g2a = contact_dot(Vb, k, 0, eb, el_dofs, X, 3, bp)
-                g1b, g2b = contact_dot(Vb, k, 1, eb, el_dofs, X, 3, bp)
+                g1a, g2a = contact_dot(Vb, k, 0, eb, el_dofs, X, X_QBAR, bp)
+                g1b, g2b = contact_dot(Vb, k, 1, eb, el_dofs, X, X_QBAR, bp)
                 G1Y, G2Y = 1.0 + (g1b - g1a) / dY, (g2b - g2a) / dY
             else:
-                block_fields(k, 0, Vb, eb, el_dofs, X, 3, Fb, 2)
-                block_fields(k, 1, Vb, eb, el_dofs, X, 3, Fb, 3)
+                block_fields(k, 0, Vb, eb, el_dofs, X, X_QBAR, Fb, 2)
+                block_fields(k, 1, Vb, eb, el_dofs, X, X_QBAR, Fb, 3)
                 s1a, s2a = slopes(Fb, k, 2, bp)
                 s1b, s2b = slopes(Fb, k, 3, bp)
                 G1Y, G2Y = 0.5 * (s1a + s1b), 0.5 * (s2a + s2b)

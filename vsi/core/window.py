@@ -24,7 +24,8 @@ import numpy as np
 
 from ._jit import hold, jit
 from .banded import band_solve_split
-from .layout import B_ALPHA, B_M, B_SK, WIN_AXIAL, WIN_FIRST, WIN_LAST, WIN_NDOF
+from .blocks import has_inertia
+from .layout import B_ALPHA, WIN_AXIAL, WIN_FIRST, WIN_LAST, WIN_NDOF
 
 #: elements the window reaches ahead of the front block with inertia: it is computed again
 #: every MARGIN elements the train advances
@@ -44,7 +45,7 @@ def window_covers(dt, dt_win, bp, eb, rng, wel):
     first, last = n_el, -1
     axial = False
     for k in range(rng[0], rng[1]):
-        if bp[k, B_M] > 0.0 or bp[k, B_SK] > 0.0:
+        if has_inertia(bp, k):
             e = eb[k, 0]
             first = min(first, e)
             last = max(last, e)
