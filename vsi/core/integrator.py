@@ -60,9 +60,9 @@ from .banded import (U, band_cholesky, band_pair_matvec, band_solve_split,
                      tail_bandwidth)
 from .kinematics import combine, contact_position, fields, jacobian, point_basis
 from .records import Crossing
-from .stepping import (ACCEPT, MISSED, damping_work, factor_step_matrix, first_step, grow,
-                       halve, land, min_deflection, span_step, status_after_step)
-from .layout import (DIVERGED, EXITED, FAIL_LANDING, FAIL_NEWTON, FAIL_NONE,
+from .stepping import (after_attempt, damping_work, factor_step_matrix, first_step, grow,
+                       min_deflection, span_step, status_after_step)
+from .layout import (DIVERGED, EXITED, FAIL_NEWTON, FAIL_NONE,
                      FAIL_NONFINITE, H_DISS, H_DRIFT, H_FC1, H_FC2, H_IMPACT, H_ITER, H_JUMP, H_KB,
                      H_KBF, H_KV, H_MID, H_NUMDISS, H_P, H_SPAN, H_T, H_U1C, H_U2C, H_UB, H_UBF,
                      H_VMID, H_WDRV, H_WEXT, H_WIMP, H_Y, H_Y1, H_Y2, H_YDOT, I_EXIT_SPEED,
@@ -89,63 +89,33 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
     span's state when it was left).
     """
     n_spans = span_start.shape[0]
-    n = M_band.shape[1]
     M, Iy, TR, Rbar = veh[0].M, veh[0].Iy, veh[0].TR, veh[0].Rbar
     F1, F2, alpha, beta, so = veh[0].F1, veh[0].F2, veh[0].alpha, veh[0].beta, veh[0].so
-    is_wheel = veh[0].wheel
-    v0, dt_nom, t_max = run.v0, run.dt, run.t_max
-    max_steps = run.max_steps
-    stop_on_loss, prescribed = run.stop_on_contact_loss, run.prescribed
-    Y_scale = run.Y_scale
-    # run.dt is the step on the first span; with run.steps_per_element > 0 every later span
-    # gets its own
-    # (span_step), from the speed at which the contact point enters it
-    dt_ax, spe = run.dt_axial, run.steps_per_element
+    v0, dt_nom, t_max, prescribed = run.v0, run.dt, run.t_max, run.prescribed
     damped = a0 > 0.0 or a1 > 0.0
-
     hist, info, span_speed, span_energy, span_min_u2, span_impact, leave_row = _outputs(
         hist_capacity, n_spans)
-
-    # state
-    q = np.zeros(n)
-    vq = np.zeros(n)
-    Y, vY, t = 0.0, v0, 0.0
-    s = 0
-    lo, hi = span_dofs[0, 0], span_dofs[0, 1]
-    mid = span_split[0]  # bending DOFs [lo, mid), axial [mid, hi) (or -1: not split)
-    p_tail = tail_bandwidth(M_band, K_band, mid, hi)  # the axial DOFs' half-bandwidth
-    el_lo, el_hi = _block_elements(span_dofs, 0, n, n_el, el_dofs.shape[0])
-    q2 = q.reshape((1, n))  # the same memory, as the row a kinematics routine reads
-    vq2 = vq.reshape((1, n))
-    V = np.zeros((2, 6, 10))  # shape functions at the start / end of the step
-    Fs = np.zeros((4, 6))  # fields at the start / end of the step, at q_bar (kinematics)
-    e0 = point_basis(Y, s, span_start, h, n_el, n_spans, table, V, 0)
-    fields(V, 0, e0, el_dofs, q2, 0, Fs, 0)
-    g1, g2 = contact_position(Fs, 0, alpha, beta, Rbar, so)
-    y1, y2 = Y + g1, Rbar + g2
+    (Mv, Kq, dfree, dq, unit, pw, A_band, LA, LM, Dg, Wt, el_loc, WDD,
+     wk) = _workspace(M_band, n_el)
+    # the state: the structure at rest, the contact point at the start of the first span,
+    # the first span's DOF block stepped (blk = (lo, hi, mid, p_tail, el_lo, el_hi))
+    q, vq, q2, vq2, V, Fs, e0, y1, y2, blk = _entry(span_start, h, n_el, table, el_dofs,
+                                                    span_dofs, span_split, M_band, K_band, veh)
+    lo, hi, mid, p_tail, el_lo, el_hi = blk
+    Y, vY, t, s = 0.0, v0, 0.0, 0
     vy1, vy2 = v0, 0.0  # the beam is at rest: ydot = (Ydot, 0)
     Wext = Wdrv = Wimp = Diss = Impact = Wjump = Numdiss = Wnum = 0.0
     KB = UB = KBF = UBF = 0.0  # structure energy: stepped block, spans left behind
-
-    (Mv, Kq, dfree, dq, unit, pw, A_band, LA, LM, Dg, Wt, el_loc, WDD,
-     wk) = _workspace(M_band, n_el)
-    n_loc_max = el_loc.shape[0]
+    outs = (info, span_speed, span_energy, span_impact, leave_row)
+    geo = (span_start, span_end, h, n_el, table, el_dofs, span_dofs, span_split, e_mid, H_mid)
+    mats, work = (M_band, K_band, LM), (Mv, Kq, q, vq, q2, V, Fs, pw)
     dt_fact, lo_fact = -1.0, -1
     # the neighbourhood D of the contact point (its buffer c of Dg, Wt) and the block W of A^-1
     c, nD, D_lo, D_n, W_ok = 0, 0, -1, 0, False
-
-    nrow = 0
-    hist = grow(hist, nrow, 1)
-    nrow += 1
-    _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
-            KB, UB, KBF, UBF, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, 0.0)
-    min_u2 = 0.0
-    status = RUNNING
-    lost, lost_at = False, np.nan
-    fail_t = np.nan
-    cause = FAIL_NONE
-    steps = 0
-    dt = dt_nom
+    _record(hist, 0, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2, KB, UB, KBF,
+            UBF, Wext, Wdrv, Wimp, Diss, Impact, Wjump, y1, y2, 0.0)
+    nrow, steps, min_u2, dt = 1, 0, 0.0, dt_nom
+    status, cause, fail_t, lost, lost_at = RUNNING, FAIL_NONE, np.nan, False, np.nan
 
     while status == RUNNING:
         # the history grows here, between runs of steps, so that the step loop never rebinds
@@ -153,7 +123,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
         # two at a change of span
         hist = grow(hist, nrow, 2)
         while status == RUNNING and nrow + 2 <= hist.shape[0]:
-            if steps >= max_steps or t >= t_max - 1e-12 * dt_nom:
+            if steps >= run.max_steps or t >= t_max - 1e-12 * dt_nom:
                 status = TIME_LIMIT
                 break
             # the step: its size, aimed at the span end when it comes within reach
@@ -182,7 +152,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
                 _free_load(Mv, Kq, dt, dfree, lo, hi)
                 band_solve_split(LA, dfree, dfree, lo, mid, hi)
                 n_loc = _elements_in_reach(Y, speed, dt, wide, s, e0, span_start, h, n_el,
-                                           n_loc_max)
+                                           el_loc.shape[0])
                 if not (W_ok and e0 == D_lo and n_loc == D_n):
                     c, nD = _refresh_neighbourhood(e0, n_loc, W_ok, c, nD, el_dofs, Dg, el_loc,
                                                    LA, lo, mid, hi, Wt, WDD, unit)
@@ -191,24 +161,14 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
                 conv, it, e1, dY, lam1, lam2, G1Y, G2Y = newton_step(
                     dt, Y, vY, y1, y2, vy1, vy2, s, e0, span_start, h, n_el, n_spans, table, V,
                     Fs, D_lo, D_n, el_loc, nD, wk, WDD, veh, run)
-                if not conv:
-                    if e1 < 0 and not wide:
-                        wide = True  # the contact point left the element: widen D, same dt
-                        continue
-                    retry, dt, halvings, landing = halve(dt, halvings, landing)
-                    if not retry:
-                        if not (np.isfinite(dY) and np.isfinite(lam1) and np.isfinite(lam2)):
-                            cause = FAIL_NONFINITE
-                        break
-                    continue  # a hard step: retry it with half the step size
-                verdict, landing, dt, dt_prev, Y_prev = land(Y + dY, target, dt, dt_prev,
-                                                             Y_prev, landing, prescribed,
-                                                             Y_scale)
-                if verdict == ACCEPT:
-                    ok = True
-                    break
-                if verdict == MISSED:
-                    cause = FAIL_LANDING
+                if not conv and e1 < 0 and not wide:
+                    wide = True  # the contact point left the element: widen D, same dt
+                    continue
+                ok, retry, dt, halvings, landing, dt_prev, Y_prev, cause = after_attempt(
+                    conv, np.isfinite(dY) and np.isfinite(lam1) and np.isfinite(lam2), Y + dY,
+                    target, dt, halvings, landing, dt_prev, Y_prev, cause, prescribed,
+                    run.Y_scale)
+                if not retry:
                     break
             if not ok:
                 status = DIVERGED
@@ -239,7 +199,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
                 kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
             KB, UB = 0.5 * kb2, 0.5 * ub2
 
-            lost, lost_at = _contact_loss(lost, lost_at, -lam2, F2, is_wheel, Y, dY)
+            lost, lost_at = _contact_loss(lost, lost_at, -lam2, F2, veh[0].wheel, Y, dY)
             nrow += 1
             _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1, vy2,
                     KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1, y2, drift)
@@ -247,7 +207,8 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
                          Numdiss)
             min_u2 = min(min_u2, min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, Fs[0, 3], s,
                                                  el_lo, el_hi))
-            status = status_after_step(Y, vY, KB + UB, lost, stop_on_loss, prescribed)
+            status = status_after_step(Y, vY, KB + UB, lost, run.stop_on_contact_loss,
+                                       prescribed)
             if status != RUNNING:
                 if status == DIVERGED:
                     cause = FAIL_NONFINITE
@@ -256,41 +217,16 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
 
             if landing:
                 # change of span: a perfectly plastic impact onto the next kinematics
-                span_speed[s] = vY
-                s_new = s + 1
-                if s_new < n_spans and span_dofs[s_new, 0] != lo:
-                    # a chain: the span just left vibrates on its own from now on
-                    KBF += KB
-                    UBF += UB
-                    lo, hi, mid, p_tail, el_lo, el_hi = _next_block(
-                        s_new, span_dofs, span_split, n, n_el, el_dofs.shape[0], M_band, K_band,
-                        vq, q, Mv, Kq)
-                e0, vY, vy1, vy2, y1, y2, carnot, drive, jump = _change_span(
-                    Y, s_new, vY, vy1, vy2, y1, y2, span_start, h, n_el, n_spans, table, V, Fs,
-                    el_dofs, q2, vq, veh, prescribed, v0, M_band, LM, lo, hi, pw)
-                Wimp += drive
-                Impact += carnot
-                span_impact[s] = carnot
-                Wjump += jump
-                Wext += jump
-                if spe > 0.0 and s_new < n_spans:
-                    dt_nom = span_step(h[s_new], vY, spe, dt_ax, dt_nom)
-                kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
-                KB, UB = 0.5 * kb2, 0.5 * ub2
-                e_struct = KB + UB + KBF + UBF
-                span_energy[s] = e_struct
-                s = s_new
+                (s, e0, vY, vy1, vy2, y1, y2, KB, UB, KBF, UBF, Wext, Wimp, Impact, Wjump, dt_nom,
+                 blk) = _leave_span(s, t, Y, vY, vy1, vy2, y1, y2, KB, UB, KBF, UBF, Wext, Wdrv,
+                                    Wimp, Wnum, Diss, Impact, Wjump, Numdiss, dt_nom, nrow,
+                                    (lo, hi, mid, p_tail, el_lo, el_hi), hist, outs, geo, mats,
+                                    work, veh, run)
+                lo, hi, mid, p_tail, el_lo, el_hi = blk
                 nrow += 1
-                _record(hist, nrow - 1, t, Y, vY, s, Fs, q, el_dofs, e_mid, H_mid, M, Iy, vy1,
-                        vy2, KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1,
-                        y2, 0.0)
-                hist[nrow - 1, H_NUMDISS] = Numdiss
-                leave_row[s - 1] = nrow - 1
                 W_ok = False
                 if s == n_spans:
                     status = EXITED
-                    info[I_EXIT_SPEED] = span_speed[n_spans - 1]
-                    info[I_E_STRUCT] = e_struct
 
     _finish_info(info, status, nrow, t, Y, lost, lost_at, min_u2, fail_t, cause)
     return Crossing(hist, info, span_speed, span_energy, span_min_u2, span_impact, leave_row, q,
@@ -312,6 +248,30 @@ def _outputs(capacity, n_spans):
     span_impact = np.zeros(n_spans)
     leave_row = np.full(n_spans, -1, dtype=np.int64)
     return hist, info, span_speed, span_energy, span_min_u2, span_impact, leave_row
+
+
+@jit
+def _entry(span_start, h, n_el, table, el_dofs, span_dofs, span_split, M_band, K_band, veh):
+    """The state at entry: ``q``, ``vq`` zero (and their one-row views ``q2``, ``vq2``, the
+    rows a kinematics routine reads), the shape functions ``V`` and fields ``Fs`` of the
+    contact point at the start of the first span (:mod:`vsi.core.kinematics`), its element
+    ``e0`` and the vehicle's position ``(y1, y2)`` (m) there, and the first span's DOF block
+    ``(lo, hi, mid, p_tail, el_lo, el_hi)``: bending DOFs ``[lo, mid)``, axial ``[mid, hi)``
+    (``mid = -1``: not split), the axial DOFs' half-bandwidth and the block's elements."""
+    n_spans, n = span_start.shape[0], M_band.shape[1]
+    q, vq = np.zeros(n), np.zeros(n)
+    q2 = q.reshape((1, n))  # the same memory
+    vq2 = vq.reshape((1, n))
+    V = np.zeros((2, 6, 10))  # shape functions at the start / end of the step
+    Fs = np.zeros((4, 6))  # fields at the start / end of the step, at q_bar (kinematics)
+    e0 = point_basis(0.0, 0, span_start, h, n_el, n_spans, table, V, 0)
+    fields(V, 0, e0, el_dofs, q2, 0, Fs, 0)
+    g1, g2 = contact_position(Fs, 0, veh[0].alpha, veh[0].beta, veh[0].Rbar, veh[0].so)
+    lo, hi, mid = span_dofs[0, 0], span_dofs[0, 1], span_split[0]
+    p_tail = tail_bandwidth(M_band, K_band, mid, hi)
+    el_lo, el_hi = _block_elements(span_dofs, 0, n, n_el, el_dofs.shape[0])
+    return (q, vq, q2, vq2, V, Fs, e0, 0.0 + g1, veh[0].Rbar + g2,
+            (lo, hi, mid, p_tail, el_lo, el_hi))
 
 
 @jit
@@ -475,6 +435,63 @@ def _record_step(hist, r, lam1, lam2, v_mid, P, it, Numdiss):
 
 
 # --- a change of span, and the end of the run -------------------------------------------
+
+@jit
+def _leave_span(s, t, Y, vY, vy1, vy2, y1, y2, KB, UB, KBF, UBF, Wext, Wdrv, Wimp, Wnum, Diss,
+                Impact, Wjump, Numdiss, dt_nom, r, blk, hist, outs, geo, mats, work, veh, run):
+    """The contact point, at ``Y`` (m) at time ``t`` (s), leaves span ``s``: the per-span
+    tables (``outs``), on a chain the next DOF block (``blk = (lo, hi, mid, p_tail, el_lo,
+    el_hi)``, :func:`_next_block`) with the span left behind carried in the ledger as the
+    constants ``KBF``, ``UBF``, the plastic impact onto the next kinematics
+    (:func:`_change_span`), the next span's nominal step (:func:`vsi.core.stepping.span_step`)
+    and history row ``r``, the state just after the change. Once per span: the arrays travel
+    as tuples (``outs``, ``geo``, ``mats``, ``work``, as built by :func:`integrate`), whose
+    reference counts are paid only here.
+
+    Returns ``(s + 1, e0, vY, vy1, vy2, y1, y2, KB, UB, KBF, UBF, Wext, Wimp, Impact, Wjump,
+    dt_nom, blk)``: the new span and contact element, the vehicle's projected state, the
+    structure's energies and the ledger's updated entries (J), the nominal step (s) and the
+    stepped block.
+    """
+    info, span_speed, span_energy, span_impact, leave_row = outs
+    span_start, span_end, h, n_el, table, el_dofs, span_dofs, span_split, e_mid, H_mid = geo
+    M_band, K_band, LM = mats
+    Mv, Kq, q, vq, q2, V, Fs, pw = work
+    lo, hi, mid, p_tail, el_lo, el_hi = blk
+    n_spans, n = span_start.shape[0], M_band.shape[1]
+    span_speed[s] = vY
+    s_new = s + 1
+    if s_new < n_spans and span_dofs[s_new, 0] != lo:
+        # a chain: the span just left vibrates on its own from now on
+        KBF += KB
+        UBF += UB
+        lo, hi, mid, p_tail, el_lo, el_hi = _next_block(
+            s_new, span_dofs, span_split, n, n_el, el_dofs.shape[0], M_band, K_band, vq, q, Mv,
+            Kq)
+    e0, vY, vy1, vy2, y1, y2, carnot, drive, jump = _change_span(
+        Y, s_new, vY, vy1, vy2, y1, y2, span_start, h, n_el, n_spans, table, V, Fs, el_dofs, q2,
+        vq, veh, run.prescribed, run.v0, M_band, LM, lo, hi, pw)
+    Wimp += drive
+    Impact += carnot
+    span_impact[s] = carnot
+    Wjump += jump
+    Wext += jump
+    if run.steps_per_element > 0.0 and s_new < n_spans:
+        dt_nom = span_step(h[s_new], vY, run.steps_per_element, run.dt_axial, dt_nom)
+    kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
+    KB, UB = 0.5 * kb2, 0.5 * ub2
+    e_struct = KB + UB + KBF + UBF
+    span_energy[s] = e_struct
+    _record(hist, r, t, Y, vY, s_new, Fs, q, el_dofs, e_mid, H_mid, veh[0].M, veh[0].Iy, vy1,
+            vy2, KB, UB, KBF, UBF, Wext, Wdrv, Wimp + Wnum, Diss, Impact, Wjump, y1, y2, 0.0)
+    hist[r, H_NUMDISS] = Numdiss
+    leave_row[s] = r
+    if s_new == n_spans:
+        info[I_EXIT_SPEED] = span_speed[n_spans - 1]
+        info[I_E_STRUCT] = e_struct
+    return (s_new, e0, vY, vy1, vy2, y1, y2, KB, UB, KBF, UBF, Wext, Wimp, Impact, Wjump, dt_nom,
+            (lo, hi, mid, p_tail, el_lo, el_hi))
+
 
 @jit
 def _next_block(s, span_dofs, span_split, n, n_el, n_elements, M_band, K_band, vq, q, Mv, Kq):

@@ -17,7 +17,7 @@ Sec. 3).
 
 import numpy as np
 
-from ._jit import hold, jit
+from ._jit import hold, jit, jit_inline
 from .banded import U, band_matvec, band_solve_split, bordered_solve
 from .kinematics import (combine, contact_position, discrete_derivative, fields, jacobian,
                          point_basis)
@@ -177,55 +177,9 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, span_start, h, n_el, n_spans
             wk[W_RP, a] = -r
         rY = kI * (dY - dt * vY) - TR + G1Y * lam1 + G2Y * lam2
         if it == 0:
-            J1Y, J2Y, j0, j1, j4, i3, i4 = jacobian(Fs, 1, alpha, beta, Rbar, so)
-            for a in range(U(nD)):
-                wk[W_J1, a] = 0.0
-                wk[W_J2, a] = 0.0
-            combine(wk, W_J1, V, 1, e1l, el_loc, j0, j1, j4, i3, i4)
-            w = 0.5 / dY if abs(dY) >= dY_small else 0.0
-            for a in range(U(nD)):
-                wk[W_U1, a] = k * wk[W_C1, a]
-                wk[W_U2, a] = k * wk[W_C2, a]
-                wk[W_FY, a] = k * (wk[W_C1, a] * J1Y + wk[W_C2, a] * J2Y)
-                wk[W_EY, a] = k * (G1Y * wk[W_J1, a] + G2Y * wk[W_J2, a])
-            # the multipliers act through shape functions that move with Y1 (geometric terms)
-            for kk in range(10):
-                i = el_loc[e1l, kk]
-                if i >= 0:
-                    wk[W_FY, i] += 0.5 * (lam1 * alpha * V[1, 1, kk] + lam1 * beta * V[1, 5, kk]
-                                          + lam2 * V[1, 4, kk])
-                    wk[W_EY, i] += w * (lam1 * alpha * V[1, 0, kk] + lam1 * beta * V[1, 4, kk]
-                                        + lam2 * V[1, 3, kk])
-                i = el_loc[e0l, kk]
-                if i >= 0:
-                    wk[W_EY, i] -= w * (lam1 * alpha * V[0, 0, kk] + lam1 * beta * V[0, 4, kk]
-                                        + lam2 * V[0, 3, kk])
-            aY = kI + k * (G1Y * J1Y + G2Y * J2Y)
-            # reduced Jacobian [[aY, eY^T], [W fY, I + W (U1 J1q^T + U2 J2q^T)]]: a rank-two
-            # update of the identity (Woodbury) with a border for dY (Schur complement)
-            for a in range(U(nD)):
-                z1 = z2 = zf = 0.0
-                for b in range(U(nD)):
-                    z1 += WDD[a, b] * wk[W_U1, b]
-                    z2 += WDD[a, b] * wk[W_U2, b]
-                    zf += WDD[a, b] * wk[W_FY, b]
-                wk[W_Z1, a] = z1
-                wk[W_Z2, a] = z2
-                wk[W_WF, a] = zf
-            G0 = 1.0 + _dot(wk, W_J1, W_Z1, nD)
-            G1 = _dot(wk, W_J1, W_Z2, nD)
-            G2 = _dot(wk, W_J2, W_Z1, nD)
-            G3 = 1.0 + _dot(wk, W_J2, W_Z2, nD)
-            Gdet = G0 * G3 - G1 * G2
-            z_round = 0.0
-            for a in range(U(nD)):
-                z1, z2 = wk[W_Z1, a], wk[W_Z2, a]
-                z_round = max(z_round, abs(z1 * G3 - z2 * G2) * abs(Y1)
-                              + abs(z2 * G0 - z1 * G1) * abs(y2))
-            q_tol = max(tol * q_scale, ROUND * z_round / abs(Gdet))
-            s1, s2 = _woodbury(wk, W_WF, G0, G1, G2, G3, Gdet, nD)
-            _axpy2(wk, W_WF, W_Z1, s1, W_Z2, s2, nD)
-            S = aY - _dot(wk, W_EY, W_WF, nD)
+            G0, G1, G2, G3, Gdet, q_tol, S = _chord_jacobian(
+                Fs, V, e0l, e1l, el_loc, wk, WDD, nD, dY, dY_small, k, kI, lam1, lam2, G1Y,
+                G2Y, Y1, y2, alpha, beta, Rbar, so, tol * q_scale)
         s1, s2 = _woodbury(wk, W_RP, G0, G1, G2, G3, Gdet, nD)
         _axpy2(wk, W_RP, W_Z1, s1, W_Z2, s2, nD)
         dYc = 0.0
@@ -253,6 +207,70 @@ def newton_step(dt, Y, vY, y1, y2, vy1, vy2, s, e0, span_start, h, n_el, n_spans
     # one exit, where every array argument is last used (vsi.core._jit.hold)
     hold(span_start, h, table, V, Fs, el_loc, wk, WDD)
     return conv, it, e1, dY, lam1, lam2, G1Y, G2Y
+
+
+@jit_inline
+def _chord_jacobian(Fs, V, e0l, e1l, el_loc, wk, WDD, nD, dY, dY_small, k, kI, lam1, lam2, G1Y,
+                    G2Y, Y1, y2, alpha, beta, Rbar, so, q_tol):
+    """The Jacobian of :func:`newton_step`'s predictor, which serves the whole step (chord
+    Newton), reduced to what its corrections need: rows ``W_J1``, ``W_J2`` (the contact
+    functions' gradients on D), ``W_U1``, ``W_U2``, ``W_FY``, ``W_EY`` of ``wk``, and
+    ``W_Z1``, ``W_Z2``, ``W_WF`` (their products with ``WDD``, the last one after the
+    Woodbury solve). Returns ``(G0, G1, G2, G3, Gdet, q_tol, S)``: the 2 x 2 capacitance
+    matrix of the rank-two update and its determinant, the tolerance of the corrections of
+    ``p`` raised to their round-off floor (given: ``tol q_scale``), and the Schur complement
+    of the ``dY`` row. Straight-line code calling nothing that stays a call, inlined
+    (``jit_inline``) so that ``newton_step`` stays a leaf (:mod:`vsi.core._jit`)."""
+    J1Y, J2Y, j0, j1, j4, i3, i4 = jacobian(Fs, 1, alpha, beta, Rbar, so)
+    for a in range(U(nD)):
+        wk[W_J1, a] = 0.0
+        wk[W_J2, a] = 0.0
+    combine(wk, W_J1, V, 1, e1l, el_loc, j0, j1, j4, i3, i4)
+    w = 0.5 / dY if abs(dY) >= dY_small else 0.0
+    for a in range(U(nD)):
+        wk[W_U1, a] = k * wk[W_C1, a]
+        wk[W_U2, a] = k * wk[W_C2, a]
+        wk[W_FY, a] = k * (wk[W_C1, a] * J1Y + wk[W_C2, a] * J2Y)
+        wk[W_EY, a] = k * (G1Y * wk[W_J1, a] + G2Y * wk[W_J2, a])
+    # the multipliers act through shape functions that move with Y1 (geometric terms)
+    for kk in range(10):
+        i = el_loc[e1l, kk]
+        if i >= 0:
+            wk[W_FY, i] += 0.5 * (lam1 * alpha * V[1, 1, kk] + lam1 * beta * V[1, 5, kk]
+                                  + lam2 * V[1, 4, kk])
+            wk[W_EY, i] += w * (lam1 * alpha * V[1, 0, kk] + lam1 * beta * V[1, 4, kk]
+                                + lam2 * V[1, 3, kk])
+        i = el_loc[e0l, kk]
+        if i >= 0:
+            wk[W_EY, i] -= w * (lam1 * alpha * V[0, 0, kk] + lam1 * beta * V[0, 4, kk]
+                                + lam2 * V[0, 3, kk])
+    aY = kI + k * (G1Y * J1Y + G2Y * J2Y)
+    # reduced Jacobian [[aY, eY^T], [W fY, I + W (U1 J1q^T + U2 J2q^T)]]: a rank-two
+    # update of the identity (Woodbury) with a border for dY (Schur complement)
+    for a in range(U(nD)):
+        z1 = z2 = zf = 0.0
+        for b in range(U(nD)):
+            z1 += WDD[a, b] * wk[W_U1, b]
+            z2 += WDD[a, b] * wk[W_U2, b]
+            zf += WDD[a, b] * wk[W_FY, b]
+        wk[W_Z1, a] = z1
+        wk[W_Z2, a] = z2
+        wk[W_WF, a] = zf
+    G0 = 1.0 + _dot(wk, W_J1, W_Z1, nD)
+    G1 = _dot(wk, W_J1, W_Z2, nD)
+    G2 = _dot(wk, W_J2, W_Z1, nD)
+    G3 = 1.0 + _dot(wk, W_J2, W_Z2, nD)
+    Gdet = G0 * G3 - G1 * G2
+    z_round = 0.0
+    for a in range(U(nD)):
+        z1, z2 = wk[W_Z1, a], wk[W_Z2, a]
+        z_round = max(z_round, abs(z1 * G3 - z2 * G2) * abs(Y1)
+                      + abs(z2 * G0 - z1 * G1) * abs(y2))
+    q_tol = max(q_tol, ROUND * z_round / abs(Gdet))
+    s1, s2 = _woodbury(wk, W_WF, G0, G1, G2, G3, Gdet, nD)
+    _axpy2(wk, W_WF, W_Z1, s1, W_Z2, s2, nD)
+    S = aY - _dot(wk, W_EY, W_WF, nD)
+    return G0, G1, G2, G3, Gdet, q_tol, S
 
 
 # Small helpers of newton_step on rows of ``wk``: plain ``jit``, because LLVM inlines them

@@ -26,7 +26,7 @@ import numpy as np
 
 from ._jit import hold, jit, jit_inline
 from .banded import band_cholesky, band_quadratic
-from .layout import CONTACT_LOST, DIVERGED, RUNNING, STALLED
+from .layout import CONTACT_LOST, DIVERGED, FAIL_LANDING, FAIL_NONFINITE, RUNNING, STALLED
 
 # how many times a step is halved before the loop gives it up (FAIL_NEWTON)
 MAX_HALVINGS = 6
@@ -99,6 +99,29 @@ def halve(dt, halvings, landing):
 
 
 # --- the step matrix, the nominal step of a span, the events after a step, the buffers ------
+
+@jit_inline
+def after_attempt(conv, finite, Yn, target, dt, halvings, landing, dt_prev, Y_prev, cause,
+                  prescribed, Y_scale):
+    """What follows a Newton attempt at a step of ``dt`` (s) ending at ``Yn`` (m): the event
+    rules of both loops. A converged step is judged by :func:`land`; one Newton did not
+    converge on is halved (:func:`halve`). ``finite``: whether the attempt's unknowns stayed
+    finite; ``cause`` (``FAIL_*``), why the step would fail, is set to ``FAIL_NONFINITE``
+    by a non-finite attempt and kept through the retries, and to ``FAIL_LANDING`` by a step
+    the secant cannot land. Returns ``(stands, retry, dt, halvings, landing, dt_prev,
+    Y_prev, cause)``: the step stands, or is to be tried again with the returned ``dt``, or
+    neither (it has failed, for ``cause``)."""
+    if not conv:
+        if not finite:
+            cause = FAIL_NONFINITE
+        retry, dt, halvings, landing = halve(dt, halvings, landing)
+        return False, retry, dt, halvings, landing, dt_prev, Y_prev, cause
+    verdict, landing, dt, dt_prev, Y_prev = land(Yn, target, dt, dt_prev, Y_prev, landing,
+                                                 prescribed, Y_scale)
+    if verdict == MISSED:
+        cause = FAIL_LANDING
+    return verdict == ACCEPT, verdict == SECANT, dt, halvings, landing, dt_prev, Y_prev, cause
+
 
 @jit
 def factor_step_matrix(M_band, K_band, a0, a1, dt, A_band, LA, lo, hi):

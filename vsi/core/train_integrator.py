@@ -35,9 +35,9 @@ import numpy as np
 from ._jit import jit, jit_inline
 from .banded import band_cholesky, band_pair_matvec, tail_bandwidth
 from .blocks import block_fields, has_inertia, locate_block, next_event, position
-from .stepping import (ACCEPT, MISSED, damping_work, factor_step_matrix, first_step, grow,
-                       grow_nan, halve, land, min_deflection, span_step, status_after_step)
-from .layout import (DIVERGED, EXITED, FAIL_LANDING, FAIL_NEWTON, FAIL_NONE,
+from .stepping import (after_attempt, damping_work, factor_step_matrix, first_step, grow,
+                       grow_nan, min_deflection, span_step, status_after_step)
+from .layout import (DIVERGED, EXITED, FAIL_NEWTON, FAIL_NONE,
                      FAIL_NONFINITE, N_BS, N_TH, N_TI, N_TOT, N_X, RUNNING, S_AZ, S_G1,
                      S_G2, S_IMP, S_L1, S_L2, S_LOST, S_VY1, S_VY2, S_VZ, S_Z, TH_DISS, TH_DISSS,
                      TH_IMPACT, TH_ITER, TH_JUMP, TH_KB, TH_KS, TH_KV, TH_NON, TH_NUMDISS, TH_P,
@@ -123,23 +123,13 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
                 conv, it, dY, P = train_newton(dt, Y, vY, q, LF[fi], lo, mid, hi, bp, bs, Vb,
                                                eb, Fb, st, span_start, h, n_el, table, el_dofs,
                                                X, Z, Sw, wel, act, Jm, piv, du, rng, tot, run)
+                ok, retry, dt, halvings, landing, dt_prev, Y_prev, cause = after_attempt(
+                    conv, np.isfinite(dY), Y + dY, target, dt, halvings, landing, dt_prev,
+                    Y_prev, cause, prescribed, run.Y_scale)
+                if not retry:
+                    break
                 if not conv:
-                    if not np.isfinite(dY):
-                        cause = FAIL_NONFINITE
-                    # a hard step: retry it with half the step size
-                    retry, dt, halvings, landing = halve(dt, halvings, landing)
-                    if not retry:
-                        break
-                    _keep_multipliers(st, lam_save, True)
-                    continue
-                verdict, landing, dt, dt_prev, Y_prev = land(Y + dY, target, dt, dt_prev, Y_prev,
-                                                             landing, prescribed, run.Y_scale)
-                if verdict == ACCEPT:
-                    ok = True
-                    break
-                if verdict == MISSED:
-                    cause = FAIL_LANDING
-                    break
+                    _keep_multipliers(st, lam_save, True)  # a hard step: retry at half the size
             if not ok:
                 status, fail_t = DIVERGED, t
                 break

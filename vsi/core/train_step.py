@@ -131,20 +131,7 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
         a = 0
         for k in range(k_lo, k_hi):
             block_fields(k, 1, Vb, eb, el_dofs, X, X_Q1, Fb, 1)
-            # G_kY of the linear contact functions: the secant of c_k(S) . q_bar
-            # over the step, or its midpoint derivative (the fields in rows 2 and 3 of Fb)
-            # where the step hardly moves (written out here: a helper function that calls
-            # others keeps the reference counts of its arrays, vsi.core._jit)
-            if abs(dY) >= dY_small:
-                g1a, g2a = contact_dot(Vb, k, 0, eb, el_dofs, X, X_QBAR, bp)
-                g1b, g2b = contact_dot(Vb, k, 1, eb, el_dofs, X, X_QBAR, bp)
-                G1Y, G2Y = 1.0 + (g1b - g1a) / dY, (g2b - g2a) / dY
-            else:
-                block_fields(k, 0, Vb, eb, el_dofs, X, X_QBAR, Fb, 2)
-                block_fields(k, 1, Vb, eb, el_dofs, X, X_QBAR, Fb, 3)
-                s1a, s2a = slopes(Fb, k, 2, bp)
-                s1b, s2b = slopes(Fb, k, 3, bp)
-                G1Y, G2Y = 0.5 * (s1a + s1b), 0.5 * (s2a + s2b)
+            G1Y, G2Y = _discrete_derivatives(k, dY, dY_small, Vb, eb, el_dofs, X, Fb, bp)
             st[k, S_G1Y] = G1Y
             st[k, S_G2Y] = G2Y
             if has_inertia(bp, k):
@@ -184,18 +171,8 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
         for j in range(nu):
             du[j] = -du[j]
         lu_solve(Jm, nu, piv, du)
-        # a multiplier has converged when its correction is below tol times the load scale,
-        # or below the round-off of its residual, a few ulps of the block's position times
-        # its stiffness 2 M / dt^2 (which only small halved steps reach)
-        big_l = 0.0
-        for a in range(m):
-            k = act[a, 0]
-            sK, _, _, _ = suspension(bp, st, k, dt)
-            kM = k2 * bp[k].M
-            if act[a, 1] >= 0:
-                big_l = max(big_l, abs(du[act[a, 1]]) / (tol * L_scale + ROUND * kM * q_scale))
-            big_l = max(big_l, abs(du[act[a, 2]]) / (tol * L_scale + ROUND * (kM + sK) * q_scale))
         dYc = 0.0 if prescribed else du[0]
+        big_l = _correction_size(du, act, m, bp, st, dt, tol * L_scale, q_scale)
         if not (np.isfinite(dYc) and np.isfinite(big_l)):
             conv = False
             break
@@ -212,6 +189,47 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
     hold(q, LA, bp, bs, Vb, eb, Fb, st, span_start, h, table, el_dofs, X, Z, Sw, wel, act, Jm,
          piv, du, rng, tot, run)
     return conv, it, dY, P
+
+
+@jit
+def _discrete_derivatives(k, dY, dY_small, Vb, eb, el_dofs, X, Fb, bp):
+    """``(G1Y, G2Y)``, the discrete derivatives along ``Y`` of block ``k``'s linear contact
+    functions over a step of ``dY`` (m): the secant of ``c_k(S) . q_bar`` between the
+    step's ends (``q_bar``: row ``X_QBAR`` of ``X``), or, where the step hardly moves
+    (``|dY| < dY_small``), its midpoint derivative from the slopes at both ends (fields
+    into rows 2 and 3 of ``Fb``). A leaf with one exit (:mod:`vsi.core._jit`)."""
+    if abs(dY) >= dY_small:
+        g1a, g2a = contact_dot(Vb, k, 0, eb, el_dofs, X, X_QBAR, bp)
+        g1b, g2b = contact_dot(Vb, k, 1, eb, el_dofs, X, X_QBAR, bp)
+        G1Y, G2Y = 1.0 + (g1b - g1a) / dY, (g2b - g2a) / dY
+    else:
+        block_fields(k, 0, Vb, eb, el_dofs, X, X_QBAR, Fb, 2)
+        block_fields(k, 1, Vb, eb, el_dofs, X, X_QBAR, Fb, 3)
+        s1a, s2a = slopes(Fb, k, 2, bp)
+        s1b, s2b = slopes(Fb, k, 3, bp)
+        G1Y, G2Y = 0.5 * (s1a + s1b), 0.5 * (s2a + s2b)
+    hold(Vb, eb, el_dofs, X, Fb, bp)
+    return G1Y, G2Y
+
+
+@jit
+def _correction_size(du, act, m, bp, st, dt, tol_l, q_scale):
+    """The largest correction of a multiplier (the ``m`` blocks of ``act``, corrections in
+    ``du``) relative to what counts as converged: ``tol_l`` (N, the tolerance times the load
+    scale) or the round-off of its residual, a few ulps of the block's position (``q_scale``,
+    m) times its stiffness ``2 M / dt^2`` (with the suspension's, for ``lam2``), which only
+    small halved steps reach. At most 1: converged. A leaf with one exit."""
+    k2 = 2.0 / dt**2
+    big_l = 0.0
+    for a in range(m):
+        k = act[a, 0]
+        sK, _, _, _ = suspension(bp, st, k, dt)
+        kM = k2 * bp[k].M
+        if act[a, 1] >= 0:
+            big_l = max(big_l, abs(du[act[a, 1]]) / (tol_l + ROUND * kM * q_scale))
+        big_l = max(big_l, abs(du[act[a, 2]]) / (tol_l + ROUND * (kM + sK) * q_scale))
+    hold(du, act, bp, st)
+    return big_l
 
 
 @jit
