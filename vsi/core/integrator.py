@@ -131,14 +131,8 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
             target = span_end[s]
             speed = v0 if prescribed else vY
             dt, landing = first_step(Y, speed, dt_nom, t_max, t, target)
-            ok = False
-            wide = False
-            halvings = 0
-            it = 0
-            e1 = -1
-            lam1 = lam2 = G1Y = G2Y = 0.0
-            dY = 0.0
-            dt_prev, Y_prev = 0.0, Y
+            ok, wide, halvings, it, e1, dt_prev, Y_prev = False, False, 0, 0, -1, 0.0, Y
+            dY = lam1 = lam2 = G1Y = G2Y = 0.0
             cause = FAIL_NEWTON  # unless a break below says otherwise
             for attempt in range(60):
                 if dt != dt_fact or lo != lo_fact:
@@ -190,13 +184,8 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
             # the velocities' O(dt^2) distance from the velocity constraint (constraint_drift)
             drift = constraint_drift(V, Fs, e0, el_dofs, vq2, vY, vy1, vy2, alpha, beta, Rbar, so)
             if landing:
-                # at a span end, first make the velocities consistent with the kinematics they
-                # leave; this O(dt^2) correction is numerical, not booked: energy_residual shows it
-                vY, vy1, vy2, loss, drive = _project(vY, vq, vy1, vy2, Fs, V, e0, el_dofs, veh,
-                                                     prescribed, v0, M_band, LM, lo, hi, pw)
-                Numdiss += loss
-                Wnum += drive
-                kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
+                vY, vy1, vy2, Numdiss, Wnum, kb2, ub2 = _consistent_velocities(
+                    vY, vy1, vy2, Numdiss, Wnum, e0, blk, el_dofs, mats, work, veh, run)
             KB, UB = 0.5 * kb2, 0.5 * ub2
 
             lost, lost_at = _contact_loss(lost, lost_at, -lam2, F2, veh[0].wheel, Y, dY)
@@ -207,12 +196,8 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
                          Numdiss)
             min_u2 = min(min_u2, min_deflection(q, el_dofs, Hmid, n_el, span_min_u2, Fs[0, 3], s,
                                                  el_lo, el_hi))
-            status = status_after_step(Y, vY, KB + UB, lost, run.stop_on_contact_loss,
-                                       prescribed)
+            status, cause, fail_t = status_after_step(Y, vY, KB + UB, lost, t, cause, fail_t, run)
             if status != RUNNING:
-                if status == DIVERGED:
-                    cause = FAIL_NONFINITE
-                    fail_t = t
                 break
 
             if landing:
@@ -220,8 +205,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
                 (s, e0, vY, vy1, vy2, y1, y2, KB, UB, KBF, UBF, Wext, Wimp, Impact, Wjump, dt_nom,
                  blk) = _leave_span(s, t, Y, vY, vy1, vy2, y1, y2, KB, UB, KBF, UBF, Wext, Wdrv,
                                     Wimp, Wnum, Diss, Impact, Wjump, Numdiss, dt_nom, nrow,
-                                    (lo, hi, mid, p_tail, el_lo, el_hi), hist, outs, geo, mats,
-                                    work, veh, run)
+                                    blk, hist, outs, geo, mats, work, veh, run)
                 lo, hi, mid, p_tail, el_lo, el_hi = blk
                 nrow += 1
                 W_ok = False
@@ -435,6 +419,24 @@ def _record_step(hist, r, lam1, lam2, v_mid, P, it, Numdiss):
 
 
 # --- a change of span, and the end of the run -------------------------------------------
+
+@jit
+def _consistent_velocities(vY, vy1, vy2, Numdiss, Wnum, e0, blk, el_dofs, mats, work, veh,
+                           run):
+    """At a span end, before the change of span, the velocities made consistent with the
+    kinematics they leave (the contact point's, element ``e0``, :func:`_project`): an
+    O(dt^2) correction that is numerical, not booked as an impact (energy_residual shows it):
+    its loss goes to ``Numdiss``, the drive's work it needs to ``Wnum`` (J). Returns ``(vY,
+    vy1, vy2, Numdiss, Wnum, kb2, ub2)``, ``kb2``, ``ub2`` twice the stepped block's kinetic
+    and strain energies after it (and ``Mv``, ``Kq`` of ``work`` formed on it)."""
+    lo, hi, mid, p_tail, _, _ = blk
+    M_band, K_band, LM = mats
+    Mv, Kq, q, vq, _, V, Fs, pw = work
+    vY, vy1, vy2, loss, drive = _project(vY, vq, vy1, vy2, Fs, V, e0, el_dofs, veh,
+                                         run.prescribed, run.v0, M_band, LM, lo, hi, pw)
+    kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
+    return vY, vy1, vy2, Numdiss + loss, Wnum + drive, kb2, ub2
+
 
 @jit
 def _leave_span(s, t, Y, vY, vy1, vy2, y1, y2, KB, UB, KBF, UBF, Wext, Wdrv, Wimp, Wnum, Diss,

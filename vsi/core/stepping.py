@@ -156,17 +156,21 @@ def span_step(h, speed, steps_per_element, dt_ax, dt_prev):
 
 
 @jit_inline
-def status_after_step(Y, vY, E_struct, lost, stop_on_loss, prescribed):
-    """``RUNNING``, or why the run ends after the step: a non-finite state (``DIVERGED``),
-    a loss of contact with ``stop_on_loss`` (``CONTACT_LOST``), or ``Ydot <= 0`` under free
-    motion (``STALLED``)."""
+def status_after_step(Y, vY, E_struct, lost, t, cause, fail_t, run):
+    """Whether the run goes on after a step ending at time ``t`` (s) in the state ``(Y,
+    vY)`` (m, m/s) with the structure's energy ``E_struct`` (J): returns ``(status, cause,
+    fail_t)``, with ``status`` ``RUNNING`` or why the run ends: a non-finite state
+    (``DIVERGED``; ``cause`` then ``FAIL_NONFINITE`` and ``fail_t`` the time), a loss of
+    contact (``lost``) with ``run.stop_on_contact_loss`` (``CONTACT_LOST``), or ``Ydot <=
+    0`` under free motion (``STALLED``); ``cause`` and ``fail_t`` are otherwise returned
+    unchanged."""
     if not (np.isfinite(Y) and np.isfinite(vY) and np.isfinite(E_struct)):
-        return DIVERGED
-    if lost and stop_on_loss:
-        return CONTACT_LOST
-    if not prescribed and vY <= 0.0:
-        return STALLED
-    return RUNNING
+        return DIVERGED, FAIL_NONFINITE, t
+    if lost and run.stop_on_contact_loss:
+        return CONTACT_LOST, cause, fail_t
+    if not run.prescribed and vY <= 0.0:
+        return STALLED, cause, fail_t
+    return RUNNING, cause, fail_t
 
 
 @jit

@@ -159,11 +159,8 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
             min_u2 = min(min_u2, min_deflection(q, el_dofs, H_el, n_el, span_min_u2, 0.0, -1,
                                                  0, el_dofs.shape[0]))
             lost = run.stop_on_contact_loss and _any_lost(bp, st)
-            status = status_after_step(Y, vY, KB + UB, lost, run.stop_on_contact_loss,
-                                       prescribed)
+            status, cause, fail_t = status_after_step(Y, vY, KB + UB, lost, t, cause, fail_t, run)
             if status != RUNNING:
-                if status == DIVERGED:
-                    cause, fail_t = FAIL_NONFINITE, t
                 break
             if not landing:
                 continue

@@ -131,7 +131,20 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
         a = 0
         for k in range(k_lo, k_hi):
             block_fields(k, 1, Vb, eb, el_dofs, X, X_Q1, Fb, 1)
-            G1Y, G2Y = _discrete_derivatives(k, dY, dY_small, Vb, eb, el_dofs, X, Fb, bp)
+            # G_kY of the linear contact functions: the secant of c_k(S) . q_bar
+            # over the step, or its midpoint derivative (the fields in rows 2 and 3 of Fb)
+            # where the step hardly moves (written out here: as a helper, even a leaf with one
+            # exit, it cost 8 % of a step with ten blocks, benchmarks/ab.py --min)
+            if abs(dY) >= dY_small:
+                g1a, g2a = contact_dot(Vb, k, 0, eb, el_dofs, X, X_QBAR, bp)
+                g1b, g2b = contact_dot(Vb, k, 1, eb, el_dofs, X, X_QBAR, bp)
+                G1Y, G2Y = 1.0 + (g1b - g1a) / dY, (g2b - g2a) / dY
+            else:
+                block_fields(k, 0, Vb, eb, el_dofs, X, X_QBAR, Fb, 2)
+                block_fields(k, 1, Vb, eb, el_dofs, X, X_QBAR, Fb, 3)
+                s1a, s2a = slopes(Fb, k, 2, bp)
+                s1b, s2b = slopes(Fb, k, 3, bp)
+                G1Y, G2Y = 0.5 * (s1a + s1b), 0.5 * (s2a + s2b)
             st[k, S_G1Y] = G1Y
             st[k, S_G2Y] = G2Y
             if has_inertia(bp, k):
@@ -189,27 +202,6 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
     hold(q, LA, bp, bs, Vb, eb, Fb, st, span_start, h, table, el_dofs, X, Z, Sw, wel, act, Jm,
          piv, du, rng, tot, run)
     return conv, it, dY, P
-
-
-@jit
-def _discrete_derivatives(k, dY, dY_small, Vb, eb, el_dofs, X, Fb, bp):
-    """``(G1Y, G2Y)``, the discrete derivatives along ``Y`` of block ``k``'s linear contact
-    functions over a step of ``dY`` (m): the secant of ``c_k(S) . q_bar`` between the
-    step's ends (``q_bar``: row ``X_QBAR`` of ``X``), or, where the step hardly moves
-    (``|dY| < dY_small``), its midpoint derivative from the slopes at both ends (fields
-    into rows 2 and 3 of ``Fb``). A leaf with one exit (:mod:`vsi.core._jit`)."""
-    if abs(dY) >= dY_small:
-        g1a, g2a = contact_dot(Vb, k, 0, eb, el_dofs, X, X_QBAR, bp)
-        g1b, g2b = contact_dot(Vb, k, 1, eb, el_dofs, X, X_QBAR, bp)
-        G1Y, G2Y = 1.0 + (g1b - g1a) / dY, (g2b - g2a) / dY
-    else:
-        block_fields(k, 0, Vb, eb, el_dofs, X, X_QBAR, Fb, 2)
-        block_fields(k, 1, Vb, eb, el_dofs, X, X_QBAR, Fb, 3)
-        s1a, s2a = slopes(Fb, k, 2, bp)
-        s1b, s2b = slopes(Fb, k, 3, bp)
-        G1Y, G2Y = 0.5 * (s1a + s1b), 0.5 * (s2a + s2b)
-    hold(Vb, eb, el_dofs, X, Fb, bp)
-    return G1Y, G2Y
 
 
 @jit
