@@ -21,7 +21,10 @@ and sprung masses, which move with ``Ydot``). Blocks without a mass or a suspens
 ``lam_k = -F_k``; blocks on the rigid approach or departure only add their mass to the ``Y``
 row. Newton runs on ``u = (dY, lam of the blocks with inertia on the guideway)``: each
 iteration is one banded solve for ``dq`` and the fields at every block; the Jacobian, formed
-once per step (chord Newton), needs the structure's compliance ``c_k^T A^{-1} cbar_j``: a
+once per step (chord Newton: a Jacobian kept from the step before, whose blocks have moved on
+by a 128th of an element, was measured to need twice the iterations; the system is so nearly
+linear that a fresh Jacobian converges in one correction, a stale one at the rate of its
+error), needs the structure's compliance ``c_k^T A^{-1} cbar_j``: a
 few products with ``A^{-1}`` kept on the elements under the train (:mod:`vsi.core.window`),
 or one banded solve per unknown where that window does not serve the step. The energy
 identity of the midpoint rule holds block by block, so the discrete energy balance closes to
@@ -79,9 +82,7 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
     the totals of
     :mod:`vsi.core.layout` (``T_*``; the blocks on rigid ground enter only through them, so a
     block on the approach or departure costs nothing). The Jacobian is formed once per step
-    (a Jacobian kept from the step before, whose blocks have moved on by a 128th of an
-    element, was measured to need twice the iterations: the system is so nearly linear that
-    a fresh Jacobian converges in one correction, a stale one at the rate of its error).
+    (module docstring).
 
     Converged when the last corrections of ``dY`` and of the multipliers are below ``tol``
     times their scales; the state is then evaluated once more, at the corrected values (the
@@ -189,11 +190,7 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
         if not (np.isfinite(dYc) and np.isfinite(big_l)):
             conv = False
             break
-        for a in range(m):
-            k = act[a, 0]
-            if act[a, 1] >= 0:
-                st[k, S_L1] += du[act[a, 1]]
-            st[k, S_L2] += du[act[a, 2]]
+        _correct(du, act, m, st)
         dY += dYc
         it += 1
         conv = abs(dYc) <= tol * Y_scale and big_l <= 1.0
@@ -222,6 +219,18 @@ def _correction_size(du, act, m, bp, st, dt, tol_l, q_scale):
         big_l = max(big_l, abs(du[act[a, 2]]) / (tol_l + ROUND * (kM + sK) * q_scale))
     hold(du, act, bp, st)
     return big_l
+
+
+@jit
+def _correct(du, act, m, st):
+    """The multipliers of the ``m`` blocks of ``act`` (rows ``S_L1``, ``S_L2`` of ``st``)
+    corrected by ``du``. A leaf with one exit."""
+    for a in range(m):
+        k = act[a, 0]
+        if act[a, 1] >= 0:
+            st[k, S_L1] += du[act[a, 1]]
+        st[k, S_L2] += du[act[a, 2]]
+    hold(du, act, st)
 
 
 @jit
