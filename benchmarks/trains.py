@@ -14,7 +14,14 @@ runs compared in a ratio are interleaved round by round, so that both see the sa
    so that they are all on the span for most of the run): ``magnet_c`` in free motion and
    moving forces in prescribed motion, against the one-block train and the one-vehicle
    kernel (``vsi.simulate`` with a ``Vehicle``) on the same case, all at ``dt = 5e-5 s``
-   (about 10,000 steps, so that the per-run set-up is a small share).
+   (about 10,000 steps, so that the per-run set-up is a small share); then ``magnet_c`` at
+   ``dt = 2e-5 s`` on that span and on a 240 m span with the blocks 2 m apart.
+3. A viaduct of thirty 20 m simply supported spans (the deck of section 1): HSLM-A1 at
+   300 km/h as moving forces, as free ``magnet_c`` blocks and as free wheels, each at its
+   default step; and two ``magnet_c`` blocks 2.5 m apart over the thirty spans against thirty
+   runs over one span. Runs interleaved round by round; times are the process's CPU time
+   (``time.process_time``: the kernels run on one thread), so that a busy machine's waits for
+   a core are not counted.
 """
 
 from __future__ import annotations
@@ -106,6 +113,71 @@ def section_blocks(rounds: int) -> None:
               f"{'met' if r1 <= 3.0 else 'NOT met'});  10 blocks / one-vehicle kernel = {rv:.2f}")
 
 
+def _interleaved(runs: dict, rounds: int) -> tuple[dict, dict]:
+    """Median CPU time (s) of each run over ``rounds`` interleaved rounds, after a warm-up,
+    and each run's last result."""
+    out = {k: fn() for k, fn in runs.items()}  # warm-up (and compile)
+    times = {k: [] for k in runs}
+    for _ in range(rounds):
+        for k, fn in runs.items():
+            t0 = time.process_time()
+            out[k] = fn()
+            times[k].append(time.process_time() - t0)
+    return {k: statistics.median(v) for k, v in times.items()}, out
+
+
+def section_step_sizes(rounds: int) -> None:
+    print("\n   magnet_c (free), CPU time per step, median of "
+          f"{rounds} interleaved rounds:")
+    block = Vehicle(model="magnet_c", mass=3000.0, force_y=-60e3)
+    for L, gap in ((24.0, 0.5), (240.0, 2.0)):
+        g = vsi.Guideway(spans=[L], EI=1e9, EA=5e9, mass_per_length=1250.0,
+                         layout="simply_supported")
+        for dt in (STEP, 2e-5):
+            runs = {K: (lambda tr=Train([block] * K, [gap * i for i in range(K)]), dt=dt:
+                        vsi.simulate(g, tr, 50.0, "free", dt=dt)) for K in (1, 10)}
+            t, out = _interleaved(runs, rounds)
+            us = {K: 1e6 * t[K] / out[K].summary["n_steps"] for K in runs}
+            r = us[10] / us[1]
+            print(f"   {L:5.0f} m span, blocks {gap} m apart, dt = {dt:.0e} s: 1 block "
+                  f"{us[1]:.2f}, 10 blocks {us[10]:.2f} us/step, ratio {r:.2f}   (target <= 3: "
+                  f"{'met' if r <= 3.0 else 'NOT met'})")
+
+
+def section_viaduct(rounds: int) -> None:
+    EI = (2.0 * np.pi * F1 / (np.pi / L) ** 2) ** 2 * MU
+    g30 = vsi.Guideway(spans=[L] * 30, EI=EI, EA=1e10, mass_per_length=MU,
+                       layout="simply_supported", damping_ratio=0.01)
+    print(f"\n3. a viaduct of thirty {L:g} m simply supported spans (the deck of 1.), "
+          f"CPU time, median of {rounds} interleaved rounds")
+    runs = {"moving forces": lambda: vsi.simulate(g30, hslm("A1"), SPEED, "prescribed"),
+            "magnet_c, P/g each": lambda: vsi.simulate(g30, hslm("A1", model="magnet_c"),
+                                                       SPEED, "free"),
+            "wheel, P/g each": lambda: vsi.simulate(g30, hslm("A1", model="wheel"), SPEED,
+                                                    "free")}
+    t, out = _interleaved(runs, rounds)
+    print(f"   {'HSLM-A1, 300 km/h':22s} {'motion':10s} {'steps':>7s} {'run (s)':>8s} "
+          f"{'/ forces':>8s} {'speed lost (%)':>15s} {'residual':>9s}")
+    for label, motion, target in (("moving forces", "prescribed", None),
+                                  ("magnet_c, P/g each", "free", 5.0),
+                                  ("wheel, P/g each", "free", 8.0)):
+        s = out[label].summary
+        r = t[label] / t["moving forces"]
+        verdict = "" if target is None else (f"   (target <= {target:g}: "
+                                             f"{'met' if r <= target else 'NOT met'})")
+        print(f"   {label:22s} {motion:10s} {s['n_steps']:7d} {t[label]:8.2f} {r:8.2f} "
+              f"{s['velocity_drop_pct']:15.3e} {s['energy_residual']:9.1e}{verdict}")
+    pair = Train([Vehicle(model="magnet_c", mass=3000.0, force_y=-60e3)] * 2, [0.0, 2.5])
+    g1 = hslm_span()
+    runs = {"30 spans": lambda: vsi.simulate(g30, pair, SPEED, "free"),
+            "1 span": lambda: vsi.simulate(g1, pair, SPEED, "free")}
+    t, out = _interleaved(runs, rounds)
+    r = t["30 spans"] / (30.0 * t["1 span"])
+    print(f"   two magnet_c 2.5 m apart, 300 km/h: 30 spans {t['30 spans']:.3f} s, one span "
+          f"{t['1 span']:.4f} s; 30 spans / (30 x one span) = {r:.2f}   (target <= 1.5: "
+          f"{'met' if r <= 1.5 else 'NOT met'})")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer repeats")
@@ -116,6 +188,8 @@ def main(argv=None) -> int:
           f"{time.strftime('%Y-%m-%d')}\n")
     section_hslm(repeats)
     section_blocks(repeats)
+    section_step_sizes(repeats)
+    section_viaduct(3 if args.quick else 5)
     return 0
 
 
