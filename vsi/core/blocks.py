@@ -19,7 +19,7 @@ guideway), ``Fb[k, r, f]`` field values (rows: 0 start with ``q0``, 1 end with `
 """
 
 from ._jit import hold, jit
-from .kinematics import fields, point_basis
+from .kinematics import fields, locate
 
 
 @jit
@@ -33,12 +33,36 @@ def has_inertia(bp, k):
 
 @jit
 def locate_block(Y, k, iv, bp, bs, Vb, eb, span_start, h, n_el, table):
-    """Shape functions of block ``k`` at the nominal position ``Y`` into ``Vb[k, iv]`` (the
-    axial ones only where the contact reads ``u1``, ``alpha != 0``: they stay zero)."""
-    e = point_basis(Y - bp[k].pos, bs[k], span_start, h, n_el, span_start.shape[0], table,
-                    Vb[k], iv, bp[k].alpha != 0.0)
+    """Shape functions of block ``k`` at the nominal position ``Y`` into ``Vb[k, iv]``: those
+    of :func:`vsi.core.kinematics.point_basis`, as the same bits, but only the fields the
+    block's contact functions read. The axial ones (``f = 0..2``) only where it reads
+    ``u1`` (``alpha != 0``), the curvature ``u2_SS`` (``f = 5``) only where it reads
+    ``u2_S`` in ``g1`` (``beta != 0``; ``u2_SS`` then enters only as ``beta u2_SS`` in
+    :func:`slopes`, zero either way); the others stay zero (a magnet_c: two fields of six).
+    """
+    s = bs[k]
+    V = Vb[k]
+    e, xi = locate(Y - bp[k].pos, s, span_start, h, n_el, span_start.shape[0])
+    if e < 0:
+        for f in range(6):
+            for j in range(10):
+                V[iv, f, j] = 0.0
+    else:
+        x2 = xi * xi
+        x3 = x2 * xi
+        x4 = x3 * xi
+        x5 = x4 * xi
+        for f in range(3 if bp[k].alpha != 0.0 else 0):
+            for j in range(6, 10):
+                V[iv, f, j] = (table[s, f, 0, j] + table[s, f, 1, j] * xi
+                               + table[s, f, 2, j] * x2 + table[s, f, 3, j] * x3)
+        for f in range(3, 6 if bp[k].beta != 0.0 else 5):
+            for j in range(6):
+                V[iv, f, j] = (table[s, f, 0, j] + table[s, f, 1, j] * xi
+                               + table[s, f, 2, j] * x2 + table[s, f, 3, j] * x3
+                               + table[s, f, 4, j] * x4 + table[s, f, 5, j] * x5)
     eb[k, iv] = e
-    hold(bp, bs, Vb, eb, span_start, h, table)
+    hold(bp, bs, Vb, eb, span_start, h, table, V)
     return e
 
 
@@ -104,6 +128,101 @@ def contact_dot(Vb, k, iv, eb, el_dofs, X, r, bp):
                 s2 += Vb[k, iv, 3, j] * X[r, i]
     hold(Vb, eb, el_dofs, X, bp)
     return s1, s2
+
+
+@jit
+def end_fields_dots(k, Vb, eb, el_dofs, X, r1, rb, Fb, bp):
+    """:func:`block_fields` of ``X[r1]`` at block ``k``'s end (``Fb[k, 1]``) and
+    :func:`contact_dot` of ``X[rb]`` at its start and end, as the same bits in one pass
+    over the end element's DOFs: ``(c1 . X[rb], c2 . X[rb])`` at the start, then at the end.
+
+    Each sum is formed in the order of those functions. The axial fields of a contact that
+    does not read ``u1`` (``alpha = 0``) are written as zeros without being summed: its axial
+    shape functions are zero (:func:`locate_block`), so their sums are ``+0`` (the sign of a
+    sum of zero products that starts at ``+0``, for a finite ``X``).
+    """
+    a, b = bp[k].alpha, bp[k].beta
+    # the start: contact_dot(Vb, k, 0, eb, el_dofs, X, rb, bp)
+    e = eb[k, 0]
+    s1a = s2a = 0.0
+    if e >= 0:
+        if a != 0.0:
+            for j in range(6, 10):
+                i = el_dofs[e, j]
+                if i >= 0:
+                    s1a += Vb[k, 0, 0, j] * X[rb, i]
+            s1a *= a
+        for j in range(6):
+            i = el_dofs[e, j]
+            if i >= 0:
+                y = X[rb, i]
+                if b != 0.0:
+                    s1a += b * Vb[k, 0, 4, j] * y
+                s2a += Vb[k, 0, 3, j] * y
+    # the end: the fields of X[r1] and contact_dot of X[rb]
+    e = eb[k, 1]
+    s1b = s2b = 0.0
+    u0 = u1 = u2 = w0 = w1 = w2 = 0.0
+    if e >= 0:
+        if a != 0.0:
+            for j in range(6, 10):
+                i = el_dofs[e, j]
+                if i >= 0:
+                    x = X[r1, i]
+                    u0 += Vb[k, 1, 0, j] * x
+                    u1 += Vb[k, 1, 1, j] * x
+                    u2 += Vb[k, 1, 2, j] * x
+                    s1b += Vb[k, 1, 0, j] * X[rb, i]
+            s1b *= a
+        for j in range(6):
+            i = el_dofs[e, j]
+            if i >= 0:
+                x = X[r1, i]
+                y = X[rb, i]
+                v3, v4 = Vb[k, 1, 3, j], Vb[k, 1, 4, j]
+                w0 += v3 * x
+                w1 += v4 * x
+                w2 += Vb[k, 1, 5, j] * x
+                if b != 0.0:
+                    s1b += b * v4 * y
+                s2b += v3 * y
+    Fb[k, 1, 0] = u0
+    Fb[k, 1, 1] = u1
+    Fb[k, 1, 2] = u2
+    Fb[k, 1, 3] = w0
+    Fb[k, 1, 4] = w1
+    Fb[k, 1, 5] = w2
+    hold(Vb, eb, el_dofs, X, Fb, bp)
+    return s1a, s2a, s1b, s2b
+
+
+@jit
+def scatter_step(out, r, Vb, k, eb, el_dofs, w1, w2, bp):
+    """:func:`scatter` at block ``k``'s start, then at its end, as the same bits: where both
+    points are on one element, in one pass over its DOFs (each entry receives the start's
+    term, then the end's, as in two calls)."""
+    e0, e1 = eb[k, 0], eb[k, 1]
+    c0 = w1 * bp[k].alpha
+    c4 = w1 * bp[k].beta
+    for iv in range(1 if e0 == e1 else 2):
+        e = eb[k, iv]
+        if e < 0:
+            continue
+        both = e0 == e1
+        if c0 != 0.0:  # no load along the guideway (a magnet_c, or w1 = 0)
+            for j in range(6, 10):
+                i = el_dofs[e, j]
+                if i >= 0:
+                    out[r, i] += c0 * Vb[k, iv, 0, j]
+                    if both:
+                        out[r, i] += c0 * Vb[k, 1, 0, j]
+        for j in range(6):
+            i = el_dofs[e, j]
+            if i >= 0:
+                out[r, i] += c4 * Vb[k, iv, 4, j] + w2 * Vb[k, iv, 3, j]
+                if both:
+                    out[r, i] += c4 * Vb[k, 1, 4, j] + w2 * Vb[k, 1, 3, j]
+    hold(out, Vb, eb, el_dofs, bp)
 
 
 @jit

@@ -36,8 +36,8 @@ import numpy as np
 
 from ._jit import hold, jit
 from .banded import U, band_matvec, band_solve, band_solve_split
-from .blocks import (block_fields, contact_dot, contact_functions, contact_rows, has_inertia,
-                     locate_block, scatter, slopes)
+from .blocks import (block_fields, contact_functions, contact_rows, end_fields_dots,
+                     has_inertia, locate_block, scatter, scatter_step, slopes)
 from .dense import lu_factor, lu_solve
 from .layout import (S_G1, S_G1Y, S_G2, S_G2Y, S_L1, S_L2, S_VY1, S_VY2, S_VZ, S_Z, T_F1OFF, T_IY,
                      T_MOFF, T_SM, T_TR, WIN_FIRST, WIN_LAST, WIN_NDOF, WIN_ON, X_DQ, X_KQ, X_MV,
@@ -120,8 +120,7 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
             if it == 0 or not prescribed:  # prescribed: Y1, and the blocks' points, fixed
                 locate_block(Y1, k, 1, bp, bs, Vb, eb, span_start, h, n_el, table)
             l1, l2 = _multipliers(bp, st, k)
-            scatter(X, X_RHS, Vb, k, 0, eb, el_dofs, -0.5 * l1, -0.5 * l2, bp)
-            scatter(X, X_RHS, Vb, k, 1, eb, el_dofs, -0.5 * l1, -0.5 * l2, bp)
+            scatter_step(X, X_RHS, Vb, k, eb, el_dofs, -0.5 * l1, -0.5 * l2, bp)
         band_solve_split(LA, X[X_RHS], X[X_DQ], lo, mid, hi)
         for i in range(lo, hi):
             X[X_Q1, i] = q[i] + X[X_DQ, i]
@@ -131,16 +130,17 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
         kY = kI
         a = 0
         for k in range(k_lo, k_hi):
-            block_fields(k, 1, Vb, eb, el_dofs, X, X_Q1, Fb, 1)
-            # G_kY of the linear contact functions: the secant of c_k(S) . q_bar
-            # over the step, or its midpoint derivative (the fields in rows 2 and 3 of Fb)
-            # where the step hardly moves (written out here: as a helper, even a leaf with one
-            # exit, it cost 8 % of a step with ten blocks, benchmarks/ab.py --min)
+            # the fields at the end of the step (Fb[k, 1]) and G_kY of the linear contact
+            # functions: the secant of c_k(S) . q_bar over the step, or its midpoint
+            # derivative (the fields in rows 2 and 3 of Fb) where the step hardly moves
+            # (written out here: as a helper, even a leaf with one exit, it cost 8 % of a
+            # step with ten blocks, benchmarks/ab.py --min)
             if abs(dY) >= dY_small:
-                g1a, g2a = contact_dot(Vb, k, 0, eb, el_dofs, X, X_QBAR, bp)
-                g1b, g2b = contact_dot(Vb, k, 1, eb, el_dofs, X, X_QBAR, bp)
+                g1a, g2a, g1b, g2b = end_fields_dots(k, Vb, eb, el_dofs, X, X_Q1, X_QBAR, Fb,
+                                                     bp)
                 G1Y, G2Y = 1.0 + (g1b - g1a) / dY, (g2b - g2a) / dY
             else:
+                block_fields(k, 1, Vb, eb, el_dofs, X, X_Q1, Fb, 1)
                 block_fields(k, 0, Vb, eb, el_dofs, X, X_QBAR, Fb, 2)
                 block_fields(k, 1, Vb, eb, el_dofs, X, X_QBAR, Fb, 3)
                 s1a, s2a = slopes(Fb, k, 2, bp)
@@ -296,6 +296,18 @@ def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, h
             on = on and wel[n_el, WIN_FIRST] <= e <= wel[n_el, WIN_LAST]
     n_w = U(wel[n_el, WIN_NDOF])
     wr = Sw.shape[0] - 1  # the work row
+    # the window's DOFs the rows below read (those of the blocks' elements at the end of the
+    # step): a range, as the window numbers its DOFs element by element; the columns are
+    # formed on it alone (the window reaches MARGIN elements ahead of the blocks)
+    i_lo, i_hi = n_w, U(0)
+    if on:
+        for a in range(m):
+            e = eb[act[a, 0], 1]
+            for jj in range(10):
+                b = wel[e, jj]
+                if b >= 0:
+                    i_lo = min(i_lo, U(b))
+                    i_hi = max(i_hi, U(b) + U(1))
     # compliance columns A^{-1} cbar_j of each unknown multiplier, in Z[column - o]
     for a in range(m):
         j = act[a, 0]
@@ -310,7 +322,7 @@ def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, h
                 # the block's one or two elements; each is cleared once taken)
                 scatter(Sw, wr, Vb, j, 0, eb, wel, w1, 0.5 - w1, bp)
                 scatter(Sw, wr, Vb, j, 1, eb, wel, w1, 0.5 - w1, bp)
-                for i in range(U(0), n_w):
+                for i in range(i_lo, i_hi):
                     Z[r, i] = 0.0
                 for iv in range(2):
                     e = eb[j, iv]
@@ -320,7 +332,7 @@ def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, h
                             continue
                         w = Sw[wr, b]
                         Sw[wr, b] = 0.0
-                        for i in range(U(0), n_w):
+                        for i in range(i_lo, i_hi):
                             Z[r, i] += w * Sw[b, i]
             else:
                 for i in range(lo, hi):
