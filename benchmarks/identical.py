@@ -111,7 +111,20 @@ def train_cases():
         for motion in ("free", "prescribed"):
             for v0 in (5.0, 60.0):
                 yield f"mixed-{name}-{motion}-{v0}", guideway, mixed, v0, motion, {}
+                if name == "chain":
+                    # the whole chain stepped: the check the modal form is held to
+                    yield (f"mixed-{name}-{motion}-{v0}-integrated", guideway, mixed, v0,
+                           motion, {"free_spans": "integrated"})
     yield "mixed-chain-integrated", chain, mixed, 40.0, "free", {"free_spans": "integrated"}
+    viaduct = Guideway(spans=[12.0] * 6, EI=EI, EA=1e10, mass_per_length=mu,
+                       layout="simply_supported")
+    for free_spans in ("modal", "integrated"):
+        yield (f"viaduct-magnets-{free_spans}", viaduct, Train([magnet] * 3, [0.0, 2.5, 12.0]),
+               70.0, "free", {"free_spans": free_spans})
+        yield (f"viaduct-wheels-damped-{free_spans}", chain, Train([w, w], [0.0, 12.0]), 60.0,
+               "free", {"free_spans": free_spans})
+        yield (f"hslm-a3-chain-{free_spans}", chain, hslm("HSLM-A3", model="magnet_c"),
+               250 / 3.6, "free", {"free_spans": free_spans})
     yield "magnets-user-dt", g, Train([magnet] * 10, list(np.arange(10) * 0.5)), 100.0, \
         "free", {"dt": 5e-5}
     yield "long-train", g, hslm("HSLM-A1", model="magnet_c"), 80.0, "free", {}

@@ -39,13 +39,20 @@ number of spans:
   at rows where no bound excludes a new minimum. The result is that of summing every mode
   at every point and step, at a cost that grows with the rows where a span comes close to
   its largest deflection, not with the rows it spends behind the vehicle.
+
+A train (:func:`train_free_vibration`) leaves a span when its last block does. Its deck
+check reads every span's midspan deflection and filtered acceleration at every row, so each
+span behind is also stepped in the modes that show there (the symmetric bending modes, and
+for the acceleration those up to the cut-off ``f_c``): a cost per row proportional to the
+spans behind, with a small constant, against a banded step of the whole span.
 """
 
 import numpy as np
 
 from ._jit import hold, jit, jit_inline
-from .banded import U, band_matvec
-from .layout import H_DISS, H_KB, H_KBF, H_MID, H_T, H_UB, H_UBF
+from .banded import U, band_matvec, band_pair_matvec
+from .layout import (EXITED, H_DISS, H_KB, H_KBF, H_MID, H_T, H_UB, H_UBF, TH_DISS, TH_KB, TH_T,
+                     TH_UB, TH_Y, TI_E_STRUCT, TI_MIN_U2, TI_STATUS)
 
 # modes summed at the points of a tracked span (the rest is bounded)
 N_LOW = 12
@@ -89,23 +96,8 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
         span_min_u2[s] = _track_span(eta[s].copy(), eta_v[s].copy(), leave_row[s], nrow,
                                      hist, run_end, w2[t_], a0, a1, P_eval[t_], peak[t_],
                                      n_shows[t_], span_min_u2[s])
-    # second moments per type and mode: sum over spans behind of eta^2, eta v, v^2
-    Sqq = np.zeros((n_types, nb))
-    Sqv = np.zeros((n_types, nb))
-    Svv = np.zeros((n_types, nb))
-    behind = np.zeros(n_types, dtype=np.int64)
-    # undamped: each mode's sum of energies E = Svv + w2 Sqq is constant, and D + iX with
-    # D = Svv - w2 Sqq, X = 2 omega Sqv turns by twice the step's angle (module docstring)
-    E_sum = np.zeros(n_types)
-    Dm = np.zeros((n_types, nb))
-    Xm = np.zeros((n_types, nb))
-    R2 = np.zeros((2, n_types, nb))
+    Sqq, Sqv, Svv, behind, E_sum, Dm, Xm, R2, T, C, cdt = _moments(n_types, nb)
     diss = 0.0
-    # the propagators of the last step size (nearly every step has the nominal one), one
-    # contiguous array per entry so that the update of the moments vectorises
-    T = np.zeros((4, n_types, nb))
-    C = np.zeros((9, n_types, nb))
-    cdt = np.zeros((n_types, nb))
     dt_T = -1.0
     damped = a0 > 0.0 or a1 > 0.0
     joined = 0  # spans 0 .. joined - 1 have been added to the moments
@@ -115,61 +107,99 @@ def free_vibration(hist, nrow, leave_row, span_dofs, span_type, Phi, w2, P_eval,
             if dt != dt_T:
                 _moment_propagators(dt, w2, a0, a1, T, C, R2, cdt)
                 dt_T = dt
-            for t_ in range(n_types):
-                if behind[t_] == 0:
-                    continue
-                if damped:
-                    for i in range(nb):
-                        d1 = T[0, t_, i] - 1.0
-                        T12 = T[1, t_, i]
-                        diss += cdt[t_, i] * (d1 * d1 * Sqq[t_, i] + 2.0 * d1 * T12 * Sqv[t_, i]
-                                              + T12 * T12 * Svv[t_, i])
-                    for i in range(U(nb)):
-                        qq, qv, vv = Sqq[t_, i], Sqv[t_, i], Svv[t_, i]
-                        Sqq[t_, i] = C[0, t_, i] * qq + C[1, t_, i] * qv + C[2, t_, i] * vv
-                        Sqv[t_, i] = C[3, t_, i] * qq + C[4, t_, i] * qv + C[5, t_, i] * vv
-                        Svv[t_, i] = C[6, t_, i] * qq + C[7, t_, i] * qv + C[8, t_, i] * vv
-                else:
-                    for i in range(U(nb)):
-                        d, x = Dm[t_, i], Xm[t_, i]
-                        Dm[t_, i] = R2[0, t_, i] * d - R2[1, t_, i] * x
-                        Xm[t_, i] = R2[1, t_, i] * d + R2[0, t_, i] * x
+            diss = _step_moments(diss, damped, behind, T, C, R2, cdt, Sqq, Sqv, Svv, Dm, Xm)
             if 0 <= leave_row[0] < r:
                 _advance(eta, eta_v, 0, T, span_type[0], n_shows[span_type[0]])
         while joined < n_spans and 0 <= leave_row[joined] <= r:  # spans are left in order
             s = joined
             joined += 1
             if leave_row[s] == r and r < nrow - 1:
-                t_ = span_type[s]
-                behind[t_] += 1
-                for i in range(nb):
-                    x, v = eta[s, i], eta_v[s, i]
-                    if damped:
-                        Sqq[t_, i] += x * x
-                        Sqv[t_, i] += x * v
-                        Svv[t_, i] += v * v
-                    else:
-                        E_sum[t_] += v * v + w2[t_, i] * x * x
-                        Dm[t_, i] += v * v - w2[t_, i] * x * x
-                        Xm[t_, i] += 2.0 * np.sqrt(w2[t_, i]) * x * v
+                _join(eta, eta_v, s, span_type[s], w2, damped, behind, Sqq, Sqv, Svv, E_sum,
+                      Dm, Xm)
         if 0 <= leave_row[0] < r:
             t0 = span_type[0]
             hist[r, H_MID] = _dot4(eta, P_mid, 0, n_shows[t0])
-        kb = ub = 0.0
-        for t_ in range(n_types):
-            if behind[t_] == 0:
-                continue
-            if damped:
-                kb += _dot4(Svv, None, t_, nb)
-                ub += _dot4(Sqq, w2, t_, nb)
-            else:
-                sD = _dot4(Dm, None, t_, nb)
-                kb += 0.5 * (E_sum[t_] + sD)
-                ub += 0.5 * (E_sum[t_] - sD)
+        kb, ub = _moment_energies(damped, behind, w2, Sqq, Svv, E_sum, Dm)
         hist[r, H_KB] += 0.5 * kb - hist[r, H_KBF]
         hist[r, H_UB] += 0.5 * ub - hist[r, H_UBF]
         hist[r, H_DISS] += diss
     return span_min_u2.min()
+
+
+@jit
+def _moments(n_types, nb):
+    """The second moments per type and mode, summed over the spans behind, of ``eta^2``,
+    ``eta v``, ``v^2`` (``Sqq, Sqv, Svv``; damped), the spans behind per type, and undamped
+    each mode's sum of energies ``E = Svv + w2 Sqq`` (constant, summed over the modes) and
+    ``D + iX`` with ``D = Svv - w2 Sqq``, ``X = 2 omega Sqv``, which turns by twice the
+    step's angle (module docstring); then the propagators of the last step size (nearly
+    every step has the nominal one), one contiguous array per entry so that the update of
+    the moments vectorises (:func:`_moment_propagators`)."""
+    return (np.zeros((n_types, nb)), np.zeros((n_types, nb)), np.zeros((n_types, nb)),
+            np.zeros(n_types, dtype=np.int64), np.zeros(n_types), np.zeros((n_types, nb)),
+            np.zeros((n_types, nb)), np.zeros((2, n_types, nb)), np.zeros((4, n_types, nb)),
+            np.zeros((9, n_types, nb)), np.zeros((n_types, nb)))
+
+
+@jit_inline
+def _step_moments(diss, damped, behind, T, C, R2, cdt, Sqq, Sqv, Svv, Dm, Xm):
+    """One step of the moments of the spans behind (:func:`_moments`); returns ``diss``
+    with the step's dissipation added."""
+    n_types, nb = Sqq.shape
+    for t_ in range(n_types):
+        if behind[t_] == 0:
+            continue
+        if damped:
+            for i in range(nb):
+                d1 = T[0, t_, i] - 1.0
+                T12 = T[1, t_, i]
+                diss += cdt[t_, i] * (d1 * d1 * Sqq[t_, i] + 2.0 * d1 * T12 * Sqv[t_, i]
+                                      + T12 * T12 * Svv[t_, i])
+            for i in range(U(nb)):
+                qq, qv, vv = Sqq[t_, i], Sqv[t_, i], Svv[t_, i]
+                Sqq[t_, i] = C[0, t_, i] * qq + C[1, t_, i] * qv + C[2, t_, i] * vv
+                Sqv[t_, i] = C[3, t_, i] * qq + C[4, t_, i] * qv + C[5, t_, i] * vv
+                Svv[t_, i] = C[6, t_, i] * qq + C[7, t_, i] * qv + C[8, t_, i] * vv
+        else:
+            for i in range(U(nb)):
+                d, x = Dm[t_, i], Xm[t_, i]
+                Dm[t_, i] = R2[0, t_, i] * d - R2[1, t_, i] * x
+                Xm[t_, i] = R2[1, t_, i] * d + R2[0, t_, i] * x
+    return diss
+
+
+@jit_inline
+def _join(eta, eta_v, s, t_, w2, damped, behind, Sqq, Sqv, Svv, E_sum, Dm, Xm):
+    """Span ``s`` (of type ``t_``, modal state ``eta[s], eta_v[s]``) joins the moments."""
+    behind[t_] += 1
+    for i in range(w2.shape[1]):
+        x, v = eta[s, i], eta_v[s, i]
+        if damped:
+            Sqq[t_, i] += x * x
+            Sqv[t_, i] += x * v
+            Svv[t_, i] += v * v
+        else:
+            E_sum[t_] += v * v + w2[t_, i] * x * x
+            Dm[t_, i] += v * v - w2[t_, i] * x * x
+            Xm[t_, i] += 2.0 * np.sqrt(w2[t_, i]) * x * v
+
+
+@jit_inline
+def _moment_energies(damped, behind, w2, Sqq, Svv, E_sum, Dm):
+    """Twice the kinetic and the strain energy of the spans behind, ``(kb, ub)``."""
+    kb = ub = 0.0
+    n_types, nb = Sqq.shape
+    for t_ in range(n_types):
+        if behind[t_] == 0:
+            continue
+        if damped:
+            kb += _dot4(Svv, None, t_, nb)
+            ub += _dot4(Sqq, w2, t_, nb)
+        else:
+            sD = _dot4(Dm, None, t_, nb)
+            kb += 0.5 * (E_sum[t_] + sD)
+            ub += 0.5 * (E_sum[t_] - sD)
+    return kb, ub
 
 
 @jit
@@ -546,3 +576,153 @@ def _screen(eta, eta_v, w2, P, peak, low_modes, B_rest, B_full):
                 rest += b
         B_rest[j] = rest
         B_full[j] = full
+
+
+# --- trains (vsi.core.train_integrator) ------------------------------------------------
+
+@jit
+def train_free_vibration(th, sh, nrow, span_rows, span_dofs, modes, mid_modes, q, vq, M_band,
+                         K_band, a0, a1, tables):
+    """The spans a train has left on a chain, in free vibration from the row each was left.
+
+    ``th``, ``sh`` rows ``0..nrow-1`` as written by
+    :func:`vsi.core.train_integrator.integrate_train`, whose ``span_rows[s, 1]`` is the row
+    recorded as the last block left span ``s`` (-1: it did not) and whose final ``q``,
+    ``vq`` hold each such span's state at that row. Adds to ``TH_KB``, ``TH_UB`` the spans'
+    energies less the constants the time loop booked for them (each span's energies as it
+    was left, in the same order), and to ``TH_DISS`` their dissipation; writes their midspan
+    deflection and filtered acceleration into ``sh`` and updates ``span_peak`` (the
+    midspans' peaks) and ``span_min_u2`` (each span's largest deflection, with the bounds of
+    :func:`_track_span`), ``span_energy`` (at the row ``span_rows[s, 0]``, the first block's
+    departure) and the run's ``info`` (``TI_MIN_U2``, ``TI_E_STRUCT`` at the exit).
+
+    ``modes = (span_type, Phi, w2, P_eval)`` as for :func:`free_vibration`; ``mid_modes =
+    (sel, n_sel, P_sel, A_sel)``: per type the modes that show at midspan (``sel[t,
+    :n_sel[t]]``) with their midspan ``u2`` (``P_sel``) and filtered acceleration per unit
+    modal acceleration (``A_sel``); ``tables = (span_min_u2, span_peak, span_energy,
+    info)``.
+    """
+    span_type, Phi, w2, P_eval = modes
+    sel, n_sel, P_sel, A_sel = mid_modes
+    span_min_u2, span_peak, span_energy, info = tables
+    n_spans = span_dofs.shape[0]
+    n_types, nb = w2.shape
+    leave = span_rows[:, 1]
+    # every span left, even at the last row (nrow + 1: _modal_states skips the later ones)
+    eta, eta_v = _modal_states(leave, nrow + 1, span_dofs, span_type, Phi, q, vq, M_band)
+    e_kb, e_ub = _left_energies(leave, span_dofs, q, vq, M_band, K_band)
+    _track_spans(th, nrow, leave, span_type, eta, eta_v, w2, a0, a1, P_eval, span_min_u2,
+                 info)
+    # the midspans' modal states, (span, selected mode)
+    n_m = sel.shape[1]
+    mx = np.zeros((n_spans, n_m))
+    mv = np.zeros((n_spans, n_m))
+    u_now = np.zeros(n_spans)
+    Ts = np.zeros((4, n_types, n_m))
+    Sqq, Sqv, Svv, behind, E_sum, Dm, Xm, R2, T, C, cdt = _moments(n_types, nb)
+    diss = KBF = UBF = 0.0
+    dt_T = -1.0
+    damped = a0 > 0.0 or a1 > 0.0
+    joined = 0  # spans 0 .. joined - 1 are behind (spans are left in order)
+    for r in range(1, nrow):
+        dt = th[r, TH_T] - th[r - 1, TH_T]
+        if dt > 0.0:
+            if dt != dt_T:
+                _moment_propagators(dt, w2, a0, a1, T, C, R2, cdt)
+                _gather(T, sel, n_sel, Ts)
+                dt_T = dt
+            diss = _step_moments(diss, damped, behind, T, C, R2, cdt, Sqq, Sqv, Svv, Dm, Xm)
+            t_mid = th[r - 1, TH_T] + 0.5 * dt
+            Y_mid = th[r - 1, TH_Y] + 0.5 * (th[r, TH_Y] - th[r - 1, TH_Y])
+            for s in range(joined):
+                t_ = span_type[s]
+                u, a = _midspan_step(mx, mv, s, Ts, t_, n_sel[t_], P_sel, A_sel)
+                u_now[s] = u
+                sh[r, n_spans + s] = a / dt
+                if abs(a / dt) > span_peak[s, 3]:
+                    span_peak[s, 3] = abs(a / dt)
+                    span_peak[s, 4] = t_mid
+                    span_peak[s, 5] = Y_mid
+        for s in range(joined):
+            sh[r, s] = u_now[s]
+            if -u_now[s] > span_peak[s, 0]:
+                span_peak[s, 0] = -u_now[s]
+                span_peak[s, 1] = th[r, TH_T]
+                span_peak[s, 2] = th[r, TH_Y]
+        while joined < n_spans and 0 <= leave[joined] <= r:
+            s = joined
+            joined += 1
+            t_ = span_type[s]
+            _join(eta, eta_v, s, t_, w2, damped, behind, Sqq, Sqv, Svv, E_sum, Dm, Xm)
+            for j in range(n_sel[t_]):
+                mx[s, j] = eta[s, sel[t_, j]]
+                mv[s, j] = eta_v[s, sel[t_, j]]
+            u_now[s] = sh[r, s]
+            KBF += e_kb[s]
+            UBF += e_ub[s]
+        kb, ub = _moment_energies(damped, behind, w2, Sqq, Svv, E_sum, Dm)
+        th[r, TH_KB] += 0.5 * kb - KBF
+        th[r, TH_UB] += 0.5 * ub - UBF
+        th[r, TH_DISS] += diss
+    for s in range(n_spans):
+        if span_rows[s, 0] >= 0:
+            span_energy[s] = th[span_rows[s, 0], TH_KB] + th[span_rows[s, 0], TH_UB]
+    if info[TI_STATUS] == EXITED:
+        info[TI_E_STRUCT] = th[nrow - 1, TH_KB] + th[nrow - 1, TH_UB]
+
+
+@jit
+def _left_energies(leave, span_dofs, q, vq, M_band, K_band):
+    """The kinetic and strain energy of each span left, from its state as it was left, as
+    the time loop booked them (:func:`vsi.core.train_integrator._change`)."""
+    n_spans = span_dofs.shape[0]
+    e_kb, e_ub = np.zeros(n_spans), np.zeros(n_spans)
+    Mv, Kq = np.zeros(q.shape[0]), np.zeros(q.shape[0])
+    for s in range(n_spans):
+        if leave[s] >= 0:
+            kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, span_dofs[s, 0],
+                                        span_dofs[s, 1])
+            e_kb[s], e_ub[s] = 0.5 * kb2, 0.5 * ub2
+    return e_kb, e_ub
+
+
+@jit
+def _track_spans(th, nrow, leave, span_type, eta, eta_v, w2, a0, a1, P_eval, span_min_u2,
+                 info):
+    """Each left span's largest deflection after it was left (:func:`_track_span`), and
+    the run's smallest ``u2`` (``TI_MIN_U2``)."""
+    peak, n_shows = _mode_peaks(P_eval, np.zeros(w2.shape[1]), 0)
+    run_end = _run_ends(th, nrow)
+    low = info[TI_MIN_U2]
+    for s in range(leave.shape[0]):
+        if 0 <= leave[s] < nrow - 1:
+            t_ = span_type[s]
+            span_min_u2[s] = _track_span(eta[s].copy(), eta_v[s].copy(), leave[s], nrow, th,
+                                         run_end, w2[t_], a0, a1, P_eval[t_], peak[t_],
+                                         n_shows[t_], span_min_u2[s])
+        low = min(low, span_min_u2[s])
+    info[TI_MIN_U2] = low
+
+
+@jit
+def _gather(T, sel, n_sel, Ts):
+    # the propagators of the modes that show at midspan, per type
+    for t_ in range(sel.shape[0]):
+        for j in range(n_sel[t_]):
+            for c in range(4):
+                Ts[c, t_, j] = T[c, t_, sel[t_, j]]
+
+
+@jit
+def _midspan_step(mx, mv, s, Ts, t_, n, P_sel, A_sel):
+    """One step of span ``s``'s modes that show at midspan: returns its midspan ``u2`` at
+    the end of the step and ``dt`` times its filtered acceleration over the step."""
+    u = a = 0.0
+    for j in range(n):
+        x, v = mx[s, j], mv[s, j]
+        xn = Ts[0, t_, j] * x + Ts[1, t_, j] * v
+        vn = Ts[2, t_, j] * x + Ts[3, t_, j] * v
+        mx[s, j], mv[s, j] = xn, vn
+        u += P_sel[t_, j] * xn
+        a += A_sel[t_, j] * (vn - v)
+    return u, a

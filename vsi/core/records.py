@@ -82,6 +82,7 @@ class TrainCrossing(NamedTuple):
     span_min_u2: np.ndarray  # (n_spans,) smallest u2 on each span, any time (m)
     span_impact: np.ndarray  # (n_spans,) Carnot losses at each span's supports (J)
     span_peak: np.ndarray    # (n_spans, 6) peak deflection, t, Y; peak |acceleration|, t, Y
+    span_rows: np.ndarray    # (n_spans, 2) rows as the first, the last block left it, -1: not
     state: np.ndarray        # (n_blocks, N_BS) the blocks' final state (layout S_*)
-    q: np.ndarray            # (n_dofs,) the final structural state (m, rad)
-    vq: np.ndarray           # (n_dofs,) (m/s, rad/s)
+    q: np.ndarray            # (n_dofs,) the final structural state; on a chain each span
+    vq: np.ndarray           # (n_dofs,) left behind as it was left (m, rad; m/s, rad/s)

@@ -11,9 +11,17 @@ change of kinematics, the step matrix, the damping's work and the rules that end
 velocities, :func:`_consistent_velocities`); the histories (:func:`_energies`,
 :func:`_record`, :func:`_deck`, :func:`_row`); the changes of kinematics (:func:`_change`): a
 block's arrival on the first span, a support or joint, its departure, projected together
-when they fall in the same instant (formulation note, Sec. 6); the run's info
-(:func:`_finish_info`). The whole structure is stepped (no modal shortcut for the spans left
-behind, which a train may still load).
+when they fall in the same instant (formulation note, Sec. 6), and with them the stepped
+block (:func:`_block`); the run's info (:func:`_finish_info`).
+
+On a chain of simply supported spans (``span_dofs`` per span) only the spans under the train
+are stepped, the DOF block from the last block's span to the first's: the spans no block has
+reached are at rest, and a span every block has left keeps, in ``q`` and ``vq``, its state
+at that instant, its energy carried by the ledger as a constant (``L_KBF``, ``L_UBF``) until
+:func:`vsi.core.free_spans.train_free_vibration` replaces it by the span's free vibration,
+as for one vehicle (:mod:`vsi.core.integrator`). The block grows and shrinks at changes of
+kinematics, where the step's factors and the window are made again. A continuous guideway,
+or a chain with ``free_spans="integrated"``, is stepped whole.
 
 What runs at every step is written in the loop or in functions that are leaves (they call
 no compiled function that stays a call) or inlined straight-line code, and the Newton step,
@@ -49,50 +57,45 @@ from .records import TrainCrossing
 from .train_step import _multipliers, project_train, suspension, train_newton
 from .window import MARGIN, MAX_DOFS, build_window, new_table, window_covers
 
-# ledger accumulators, entries of the vector ``led``
-(L_WEXT, L_WDRV, L_WIMP, L_DISS, L_DISSS, L_IMPACT, L_JUMP, L_NUMDISS, L_WNUM, N_LED) = range(10)
+# ledger accumulators, entries of the vector ``led``; L_KBF, L_UBF: the kinetic and strain
+# energy of the spans left behind, as each was left (J)
+(L_WEXT, L_WDRV, L_WIMP, L_DISS, L_DISSS, L_IMPACT, L_JUMP, L_NUMDISS, L_WNUM, L_KBF, L_UBF,
+ N_LED) = range(12)
+# the stepped block blk[B_*]: its DOFs [lo, hi), elements [el_lo, el_hi), spans [s_lo, s_hi]
+(B_LO, B_HI, B_EL_LO, B_EL_HI, B_S_LO, B_S_HI, N_B) = range(7)
 
 
 @jit
-def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, e_mid, R_acc,
-                    acc_rng, M_band, K_band, a0, a1, mid, bp, run, capacity):
-    """Run one crossing of the train ``bp`` (a table of :data:`vsi.core.records.BLOCK`, the
-    first block first) with the run's scalars ``run`` (:class:`vsi.core.records.RunOptions`);
-    returns a :class:`vsi.core.records.TrainCrossing` (:func:`_outputs`).
-
-    ``H_mid[s]``, ``e_mid[s]``: the quintic shape functions at span ``s``'s midspan and their
-    element; ``H_el[s]``: at an element's midpoint; ``R_acc[s]`` (shape ``(n_spans,
-    n_dofs)``, nonzero on ``acc_rng[s]``): the midspan acceleration filtered to the modes
-    below the cut-off is ``R_acc[s] . qddot``; ``mid``: the first axial DOF (``-1``: none).
-    """
+def integrate_train(span_start, span_end, h, el_dofs, n_el, span_dofs, table, H_el, H_mid,
+                    e_mid, R_acc, acc_rng, M_band, K_band, a0, a1, mid, bp, run, capacity):
+    """Run one crossing of the train ``bp`` (:data:`vsi.core.records.BLOCK`, the first block
+    first); returns a :class:`vsi.core.records.TrainCrossing`. ``span_dofs``: the spans' DOF
+    blocks (all ``[0, n_dofs)``: the whole structure stepped); ``H_mid``, ``e_mid``,
+    ``R_acc``, ``acc_rng``: the midspans' rows (:func:`_deck`, :func:`_advance_structure`);
+    ``mid``: the first axial DOF (``-1``: none, as on every chain)."""
     n_spans, n, n_blk = span_start.shape[0], M_band.shape[1], bp.shape[0]
-    lo, hi = 0, n
     v0, dt_nom, t_max, prescribed = run.v0, run.dt, run.t_max, run.prescribed
     damped = a0 > 0.0 or a1 > 0.0
-    p_tail = tail_bandwidth(M_band, K_band, mid, hi)
-    geo = (span_start, span_end, h, n_el, table, el_dofs)
+    p_tail = tail_bandwidth(M_band, K_band, mid, n)
+    geo = (span_start, span_end, h, n_el, table, el_dofs, span_dofs)
     mats = (M_band, K_band, mid, p_tail)
-    th, sh, bh, info, span_speed, span_energy, span_min_u2, span_impact, span_peak = _outputs(
-        capacity, n_spans, n_blk)
+    th, sh, bh, info, span_speed, span_energy, span_min_u2, span_impact, span_peak, rows = (
+        _outputs(capacity, n_spans, n_blk))
+    outs = (info, span_speed, span_energy, span_impact, rows)
     (A_band, LF, dt_fact, LM, X, Z, Sw, wel, wg, rng_fail, act, Jm, piv, du, W, Gm, share,
-     lam_save, chg, led, E, acc, rng, tot) = _workspace(M_band, bp, el_dofs.shape[0], n_spans)
+     lam_save, chg, led, E, acc, rng, tot, blk, q, vq) = _workspace(M_band, bp, n_el, geo)
     Mv, Kq = X[X_MV], X[X_KQ]  # M_b qdot and K q, kept by the loop for the next step
     # the state: the beam at rest, the first block at the start of the first span
-    q, vq = np.zeros(n), np.zeros(n)
     Y, vY, t = 0.0, v0, 0.0
-    bs, Vb, eb, Fb, st = _blocks_at_entry(bp, v0, geo, rng, tot)
-    sprung = _any_sprung(bp)
+    bs, Vb, eb, Fb, st, target, sprung = _blocks_at_entry(bp, v0, geo, rng, tot, blk)
+    lo, hi, el_lo, el_hi = blk[0], blk[1], blk[2], blk[3]  # the stepped block (_block)
     _row(th, sh, 0, t, Y, vY, 0.0, 0.0, np.nan, np.nan, 0, 1, t, Y, False, q, el_dofs, H_mid,
          e_mid, acc, span_peak, bp, st, E, led, rng, tot, sprung)
-    nrow, steps, min_u2 = 1, 0, 0.0
-    status, cause, fail_t = RUNNING, FAIL_NONE, np.nan
+    nrow, steps, min_u2, status, cause, fail_t = 1, 0, 0.0, RUNNING, FAIL_NONE, np.nan
     dt_win = dt_fail = 0.0  # the window's step size (0: none yet); that of one too large
-    target = next_event(bp, bs, span_start, span_end)
 
     while status == RUNNING:
-        th = grow(th, nrow, 2)
-        sh = grow(sh, nrow, 2)
-        bh = grow_nan(bh, nrow, 2)
+        th, sh, bh = grow(th, nrow, 2), grow(sh, nrow, 2), grow_nan(bh, nrow, 2)
         while status == RUNNING and nrow + 2 <= th.shape[0]:
             if steps >= run.max_steps or t >= t_max - 1e-12 * dt_nom:
                 status = TIME_LIMIT
@@ -100,8 +103,7 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
             _keep_multipliers(st, lam_save, False)
             # land exactly on the next change of kinematics (vsi.core.stepping)
             dt, landing = first_step(Y, v0 if prescribed else vY, dt_nom, t_max, t, target)
-            ok, halvings, it, dY, P = False, 0, 0, 0.0, 0.0
-            dt_prev, Y_prev = 0.0, Y
+            ok, halvings, it, dY, P, dt_prev, Y_prev = False, 0, 0, 0.0, 0.0, 0.0, Y
             cause = FAIL_NEWTON  # unless a break below says otherwise
             for attempt in range(60):
                 fi = 0 if dt == dt_nom else 1  # which factor
@@ -118,14 +120,12 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
                         dt_win, dt_fail = _rebuild_window(dt, dt_win, dt_fail, rng, rng_fail,
                                                           LF[0], lo, mid, hi, el_dofs, first,
                                                           last, axial, Sw, wel, wg, X[X_RHS])
-                    if last >= 0 and wel[-1, WIN_NDOF] > 0:
-                        wel[-1, WIN_ON] = 1
+                    wel[-1, WIN_ON] = 1 if last >= 0 and wel[-1, WIN_NDOF] > 0 else 0
                 conv, it, dY, P = train_newton(dt, Y, vY, q, LF[fi], lo, mid, hi, bp, bs, Vb,
                                                eb, Fb, st, span_start, h, n_el, table, el_dofs,
                                                X, Z, Sw, wel, act, Jm, piv, du, rng, tot, run)
                 if not conv:
-                    if not np.isfinite(dY):
-                        cause = FAIL_NONFINITE
+                    cause = cause if np.isfinite(dY) else FAIL_NONFINITE
                     # a hard step: retry it with half the step size
                     retry, dt, halvings, landing = halve(dt, halvings, landing)
                     if not retry:
@@ -134,11 +134,9 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
                     continue
                 verdict, landing, dt, dt_prev, Y_prev = land(Y + dY, target, dt, dt_prev, Y_prev,
                                                              landing, prescribed, run.Y_scale)
-                if verdict == ACCEPT:
-                    ok = True
-                    break
-                if verdict == MISSED:
-                    cause = FAIL_LANDING
+                ok = verdict == ACCEPT
+                if ok or verdict == MISSED:
+                    cause = cause if ok else FAIL_LANDING
                     break
             if not ok:
                 status, fail_t = DIVERGED, t
@@ -150,16 +148,16 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
             if damped:
                 led[L_DISS] += damping_work(M_band, K_band, X[X_DQ], a0, a1, dt, lo, hi)
             _advance_structure(X, q, vq, acc, R_acc, acc_rng, dt, lo, hi)
-            vmid = dY / dt
-            t_mid, Y_mid = t + 0.5 * dt, Y + 0.5 * dY
+            vmid, t_mid, Y_mid = dY / dt, t + 0.5 * dt, Y + 0.5 * dY
             Y, vY, t = Y + dY, (v0 if prescribed else 2.0 * dY / dt - vY), t + dt
             steps += 1
             kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
             if landing:
                 vY, kb2, ub2 = _consistent_velocities(vY, q, vq, X, bp, bs, Vb, eb, Fb, st,
-                                                      rng, LM, W, Gm, share, led, geo, mats,
-                                                      run)
-            KB, UB = 0.5 * kb2, 0.5 * ub2
+                                                      rng, LM, W, Gm, share, led, blk, geo,
+                                                      mats, run)
+            # the spans left behind enter with their energies as they were left
+            KB, UB = 0.5 * kb2 + led[L_KBF], 0.5 * ub2 + led[L_UBF]
             _energies(bp, st, vY, E, rng, tot, sprung)
             _record(th, nrow, t, Y, vY, E, KB, UB, led, P if prescribed else np.nan, vmid, it,
                     n_on)
@@ -167,32 +165,32 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, table, H_el, H_mid, 
                   span_peak, True)
             nrow += 1
             min_u2 = min(min_u2, min_deflection(q, el_dofs, H_el, n_el, span_min_u2, 0.0, -1,
-                                                 0, el_dofs.shape[0]))
+                                                 el_lo, el_hi))
             lost = run.stop_on_contact_loss and _any_lost(bp, st)
             status = status_after_step(Y, vY, KB + UB, lost, run.stop_on_contact_loss,
                                        prescribed)
             if status != RUNNING:
-                if status == DIVERGED:
-                    cause, fail_t = FAIL_NONFINITE, t
+                cause, fail_t = (FAIL_NONFINITE, t) if status == DIVERGED else (cause, fail_t)
                 break
             if not landing:
                 continue
 
-            # a change of kinematics: every block whose change falls on this instant
-            vY, KB, UB, dt_nom, target = _change(vY, Y, dt_nom, q, vq, X, bp, bs, rng, tot, Vb,
-                                                 eb, Fb, st, chg, LM, W, Gm, share, led, info,
-                                                 span_speed, span_energy, span_impact, geo,
-                                                 mats, run)
+            # a change of kinematics: every block whose change falls on this instant; a new
+            # stepped block wants new factors and a new window
+            vY, KB, UB, dt_nom, target, dt_win = _change(vY, Y, dt_nom, dt_win, q, vq, X, bp,
+                                                         bs, rng, tot, Vb, eb, Fb, st, chg, LM,
+                                                         W, Gm, share, led, dt_fact, blk, outs,
+                                                         geo, mats, run, nrow)
+            lo, hi, el_lo, el_hi = blk[0], blk[1], blk[2], blk[3]
             _row(th, sh, nrow, t, Y, vY, KB, UB, np.nan, np.nan, 0, rng[1] - rng[0], t, Y,
                  False, q, el_dofs, H_mid, e_mid, acc, span_peak, bp, st, E, led, rng, tot,
                  sprung)
             nrow += 1
-            if bs[n_blk - 1] >= n_spans:
-                status = EXITED
+            status = EXITED if bs[n_blk - 1] >= n_spans else status
 
     _finish_info(info, status, nrow, t, Y, min_u2, fail_t, cause, steps)
     return TrainCrossing(th, sh, bh, info, span_speed, span_energy, span_min_u2, span_impact,
-                         span_peak, st, q, vq)
+                         span_peak, rows, st, q, vq)
 
 
 # --- the concerns of the loop (module docstring) -------------------------------------------
@@ -204,9 +202,11 @@ def _outputs(capacity, n_spans, n_blk):
     of every span then its filtered acceleration, ``forces`` per row every block's contact
     force along then across the guideway (NaN off it), ``info`` (``N_TI``, ``TI_*``), the
     per-span tables (speed and structure's energy as the first block leaves the span, its
-    smallest ``u2``, the impact losses at its supports) and ``span_peak[s]``: the largest
+    smallest ``u2``, the impact losses at its supports), ``span_peak[s]``: the largest
     downward midspan deflection with its ``t`` and ``Y``, then the largest ``|acceleration|``
-    with its ``t`` and ``Y``."""
+    with its ``t`` and ``Y``, and ``rows[s]``: the rows recorded as the first and as the
+    last block left span ``s`` (-1: not yet; the last only where the span is then left to
+    its free vibration, :func:`_block`)."""
     th = np.empty((capacity, N_TH))
     sh = np.empty((capacity, 2 * n_spans))
     bh = np.full((capacity, 2 * n_blk), np.nan)
@@ -218,11 +218,12 @@ def _outputs(capacity, n_spans, n_blk):
     span_peak = np.zeros((n_spans, 6))
     span_peak[:, 1:3] = np.nan
     span_peak[:, 4:6] = np.nan
-    return th, sh, bh, info, span_speed, span_energy, span_min_u2, span_impact, span_peak
+    rows = np.full((n_spans, 2), -1, dtype=np.int64)
+    return th, sh, bh, info, span_speed, span_energy, span_min_u2, span_impact, span_peak, rows
 
 
 @jit
-def _workspace(M_band, bp, n_elements, n_spans):
+def _workspace(M_band, bp, n_el, geo):
     """The loop's work arrays, allocated once: the step matrix and its two factors ``LF``
     ([0] for the nominal step, with its compliance window, [1] for a transient one, a
     landing or a halving, so that neither is undone by the other) with their step sizes,
@@ -230,14 +231,16 @@ def _workspace(M_band, bp, n_elements, n_spans):
     compliance window (:mod:`vsi.core.window`; full size only for a train with inertia),
     Newton's and the projections' work arrays (:mod:`vsi.core.train_step`), the ledger's
     accumulators ``led`` (``L_*``), the energies ``E = (KV, KS, US)``, the deck's
-    accelerations, the blocks on the guideway ``rng`` and the totals ``tot`` (``T_*``)."""
+    accelerations, the blocks on the guideway ``rng``, the totals ``tot`` (``T_*``), the
+    stepped block ``blk`` (``B_*``) and the structure's state ``q, qdot`` (at rest)."""
     n = M_band.shape[1]
     n_blk = bp.shape[0]
+    n_spans, n_elements = geo[0].shape[0], geo[5].shape[0]
     A_band = np.empty_like(M_band)
     LF = np.empty((2, M_band.shape[0], n))
     dt_fact = np.full(2, -1.0)
     LM = np.empty_like(M_band)
-    band_cholesky(M_band, LM, 0, n)
+    band_cholesky(M_band, LM, 0, n)  # M_b has no entries between spans: good for any block
     X = np.zeros((N_X, n))
     Z = np.zeros((2 * n_blk, n))
     n_w = 1
@@ -262,19 +265,21 @@ def _workspace(M_band, bp, n_elements, n_spans):
     acc = np.zeros(n_spans)
     rng = np.zeros(2, dtype=np.int64)
     tot = np.zeros(N_TOT)
+    blk = np.zeros(N_B, dtype=np.int64)
     return (A_band, LF, dt_fact, LM, X, Z, Sw, wel, wg, rng_fail, act, Jm, piv, du, W, Gm,
-            share, lam_save, chg, led, E, acc, rng, tot)
+            share, lam_save, chg, led, E, acc, rng, tot, blk, np.zeros(n), np.zeros(n))
 
 
 @jit
-def _blocks_at_entry(bp, v0, geo, rng, tot):
+def _blocks_at_entry(bp, v0, geo, rng, tot, blk):
     """The blocks' spans ``bs``, shape functions ``Vb``, elements ``eb``, fields ``Fb`` and
-    state ``st`` (rows ``S_*``) at entry, with the blocks on the guideway ``rng`` and the
-    totals ``tot`` (:func:`_totals`): every block at rest on rigid ground (the first at the
-    start of the first span, the beam at rest there too: u = 0), moving with ``Ydot = v0``;
-    every suspension in static equilibrium (z = y2, the spring compressed by Fs / k); the
-    multipliers at the static load."""
-    span_start, span_end, h, n_el, table, el_dofs = geo
+    state ``st`` (rows ``S_*``) at entry, with the blocks on the guideway ``rng``, the
+    totals ``tot`` (:func:`_totals`) and the stepped block ``blk`` (:func:`_block`): every
+    block at rest on rigid ground (the first at the start of the first span, the beam at
+    rest there too: u = 0), moving with ``Ydot = v0``; every suspension in static
+    equilibrium (z = y2, the spring compressed by Fs / k); the multipliers at the static
+    load. Returns them, the first change of kinematics and whether any block is sprung."""
+    span_start, span_end, h, n_el, table, el_dofs, span_dofs = geo
     n_blk = bp.shape[0]
     bs = np.full(n_blk, -1, dtype=np.int64)
     bs[0] = 0
@@ -292,7 +297,30 @@ def _blocks_at_entry(bp, v0, geo, rng, tot):
         st[k, S_LOST] = np.nan
     locate_block(0.0, 0, 0, bp, bs, Vb, eb, span_start, h, n_el, table)
     _totals(bp, bs, span_start.shape[0], rng, tot)
-    return bs, Vb, eb, Fb, st
+    _block(bs, geo, blk)
+    return bs, Vb, eb, Fb, st, next_event(bp, bs, span_start, span_end), _any_sprung(bp)
+
+
+@jit
+def _block(bs, geo, blk):
+    """The stepped block ``blk`` (``B_*``) for the blocks' spans ``bs``: the spans from the
+    last block's to the first's (a block on the approach counts as on the first span, one
+    departed as on the last), with their DOFs and elements. Behind it every block has
+    passed: those spans vibrate freely, kept as they were left (:mod:`vsi.core.free_spans`
+    follows them); ahead of it none has arrived: those are at rest. Where the spans share
+    one DOF block (a continuous guideway, a chain stepped whole) it is the whole structure.
+    Returns whether its DOFs changed."""
+    n_el, span_dofs = geo[3], geo[6]
+    n_spans = span_dofs.shape[0]
+    s_lo = min(max(bs[bs.shape[0] - 1], 0), n_spans - 1)
+    s_hi = min(max(bs[0], 0), n_spans - 1)
+    lo, hi = span_dofs[s_lo, 0], span_dofs[s_hi, 1]
+    if lo == 0 and hi == span_dofs[n_spans - 1, 1]:
+        s_lo, s_hi = 0, n_spans - 1
+    moved = lo != blk[B_LO] or hi != blk[B_HI]
+    blk[B_LO], blk[B_HI], blk[B_S_LO], blk[B_S_HI] = lo, hi, s_lo, s_hi
+    blk[B_EL_LO], blk[B_EL_HI] = s_lo * n_el, (s_hi + 1) * n_el
+    return moved
 
 
 @jit_inline
@@ -328,13 +356,16 @@ def _rebuild_window(dt, dt_win, dt_fail, rng, rng_fail, L, lo, mid, hi, el_dofs,
 
 @jit_inline
 def _advance_structure(X, q, vq, acc, R_acc, acc_rng, dt, lo, hi):
-    """The structure at the end of an accepted step, ``dq = X[X_DQ]``: the deck's filtered
-    acceleration over the step from the change of ``qdot``, then ``qdot`` and ``q``."""
+    """The structure at the end of an accepted step, ``dq = X[X_DQ]`` on the stepped block
+    ``[lo, hi)``: the deck's filtered acceleration over the step from the change of
+    ``qdot`` (zero on the spans outside the block: those ahead are at rest, those behind
+    :mod:`vsi.core.free_spans` follows), then ``qdot`` and ``q``."""
     c_v = 2.0 / dt
     for s in range(acc.shape[0]):
         a_s = 0.0
-        for i in range(acc_rng[s, 0], acc_rng[s, 1]):
-            a_s += R_acc[s, i] * (c_v * X[X_DQ, i] - 2.0 * vq[i])
+        if lo <= acc_rng[s, 0] and acc_rng[s, 1] <= hi:
+            for i in range(acc_rng[s, 0], acc_rng[s, 1]):
+                a_s += R_acc[s, i] * (c_v * X[X_DQ, i] - 2.0 * vq[i])
         acc[s] = a_s / dt
     for i in range(lo, hi):
         vq[i] = c_v * X[X_DQ, i] - vq[i]
@@ -343,19 +374,20 @@ def _advance_structure(X, q, vq, acc, R_acc, acc_rng, dt, lo, hi):
 
 @jit
 def _consistent_velocities(vY, q, vq, X, bp, bs, Vb, eb, Fb, st, rng, LM, W, Gm, share, led,
-                           geo, mats, run):
+                           blk, geo, mats, run):
     """Before a change of kinematics, the velocities made consistent with the kinematics
-    they leave: this O(dt^2) correction is numerical, not booked (``energy_residual`` shows
-    it). Returns ``(Ydot, qdot^T M_b qdot, q^T K q)``."""
+    they leave, on the stepped block ``blk``: this O(dt^2) correction is numerical, not
+    booked (``energy_residual`` shows it). Returns ``(Ydot, qdot^T M_b qdot, q^T K q)`` of
+    the block."""
     el_dofs = geo[5]
     M_band, K_band, mid, p_tail = mats
-    n = M_band.shape[1]
+    lo, hi = blk[B_LO], blk[B_HI]
     _rigid_ground_velocities(st, vY, rng)
     vY, loss, drive = project_train(vY, vq, bp, bs, geo[0].shape[0], Vb, eb, Fb, st, el_dofs,
-                                    M_band, LM, 0, n, run.prescribed, run.v0, W, Gm, share)
+                                    M_band, LM, lo, hi, run.prescribed, run.v0, W, Gm, share)
     led[L_NUMDISS] += loss
     led[L_WNUM] += drive
-    kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, X[X_MV], X[X_KQ], 0, n, mid, p_tail)
+    kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, X[X_MV], X[X_KQ], lo, hi, mid, p_tail)
     return vY, kb2, ub2
 
 
@@ -434,21 +466,26 @@ def _accept(dt, dY, P, Y, q, vq, X, bp, bs, n_spans, Vb, eb, Fb, st, bh, r, led,
 
 
 @jit
-def _change(vY, Y, dt_nom, q, vq, X, bp, bs, rng, tot, Vb, eb, Fb, st, chg, LM, W, Gm, share,
-            led, info, span_speed, span_energy, span_impact, geo, mats, run):
+def _change(vY, Y, dt_nom, dt_win, q, vq, X, bp, bs, rng, tot, Vb, eb, Fb, st, chg, LM, W, Gm,
+            share, led, dt_fact, blk, outs, geo, mats, run, nrow):
     """The blocks whose change of kinematics falls on ``Y`` (``chg``) move on to their next
     kinematics: one perfectly plastic impact onto all the new constraints at once
-    (formulation note, Sec. 6). The Carnot loss is booked to the blocks that changed, in
-    proportion to their own velocity jumps (equally where those vanish), and to the span of
-    the support each passed; the applied forces' work through the positions' jumps to
-    ``L_JUMP``. The first block's departure from a span records that span's speed and
-    energy; the last block's arrival at the end, the exit speed, its departure the energy
-    left in the structure. Then the blocks on the guideway and their totals, the nominal step
+    (formulation note, Sec. 6), on the stepped block before and after (:func:`_block`). The
+    Carnot loss is booked to the blocks that changed, in proportion to their own velocity
+    jumps (equally where those vanish), and to the span of the support each passed; the
+    applied forces' work through the positions' jumps to ``L_JUMP``. The first block's
+    departure from a span records that span's speed and energy (``outs``: the run's
+    ``info``, the span tables and ``rows``, :func:`_outputs`; ``nrow`` the row about to be
+    recorded); the last block's arrival at the end, the exit speed, its departure the energy
+    left in the structure. A span the last block leaves keeps its state, its energy booked
+    to ``L_KBF``, ``L_UBF``; a new block invalidates the step's factors ``dt_fact`` and the
+    window ``dt_win``. Then the blocks on the guideway and their totals, the nominal step
     for the new speed (:func:`vsi.core.stepping.span_step`) and the next change. Returns
-    ``(vY, KB, UB, dt_nom, target)``."""
-    span_start, span_end, h, n_el, table, el_dofs = geo
+    ``(vY, KB, UB, dt_nom, target, dt_win)``."""
+    span_start, span_end, h, n_el, table, el_dofs, span_dofs = geo
     M_band, K_band, mid, p_tail = mats
-    n_blk, n_spans, n = bp.shape[0], span_start.shape[0], M_band.shape[1]
+    info, span_speed, span_energy, span_impact, rows = outs
+    n_blk, n_spans = bp.shape[0], span_start.shape[0]
     n_chg = 0
     for k in range(n_blk):
         chg[k] = False
@@ -460,11 +497,12 @@ def _change(vY, Y, dt_nom, q, vq, X, bp, bs, rng, tot, Vb, eb, Fb, st, chg, LM, 
     first_left = chg[0] and bs[0] >= 0
     if first_left:
         span_speed[bs[0]] = vY
+        rows[bs[0], 0] = nrow
     if chg[n_blk - 1] and bs[n_blk - 1] == n_spans - 1:
         info[TI_EXIT_SPEED] = vY  # the last block reaches the end, before departing
 
     _rigid_ground_velocities(st, vY, rng)
-    q2 = q.reshape((1, n))
+    q2 = q.reshape((1, q.shape[0]))
     for k in range(n_blk):
         if chg[k]:
             bs[k] += 1
@@ -473,8 +511,10 @@ def _change(vY, Y, dt_nom, q, vq, X, bp, bs, rng, tot, Vb, eb, Fb, st, chg, LM, 
                 block_fields(k, 0, Vb, eb, el_dofs, q2, 0, Fb, 0)
             else:
                 eb[k, 0] = -1
+    lo, s_lo = blk[B_LO], blk[B_S_LO]  # the block being left
+    moved = _block(bs, geo, blk)
     vY, carnot, drive = project_train(vY, vq, bp, bs, n_spans, Vb, eb, Fb, st, el_dofs, M_band,
-                                      LM, 0, n, run.prescribed, run.v0, W, Gm, share)
+                                      LM, lo, blk[B_HI], run.prescribed, run.v0, W, Gm, share)
     led[L_WIMP] += drive
     led[L_IMPACT] += carnot
     total = 0.0
@@ -495,8 +535,18 @@ def _change(vY, Y, dt_nom, q, vq, X, bp, bs, rng, tot, Vb, eb, Fb, st, chg, LM, 
         st[k, S_G2] = g2n
     led[L_JUMP] += jump
     led[L_WEXT] += jump
-    kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, X[X_MV], X[X_KQ], 0, n, mid, p_tail)
-    KB, UB = 0.5 * kb2, 0.5 * ub2
+    for s in range(s_lo, blk[B_S_LO]):  # spans left to their free vibration
+        kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, X[X_MV], X[X_KQ], span_dofs[s, 0],
+                                    span_dofs[s, 1])
+        led[L_KBF] += 0.5 * kb2
+        led[L_UBF] += 0.5 * ub2
+        rows[s, 1] = nrow
+    kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, X[X_MV], X[X_KQ], blk[B_LO], blk[B_HI],
+                                mid, p_tail)
+    KB, UB = 0.5 * kb2 + led[L_KBF], 0.5 * ub2 + led[L_UBF]
+    if moved:
+        dt_fact[0] = dt_fact[1] = -1.0
+        dt_win = 0.0
     if first_left:
         span_energy[bs[0] - 1] = KB + UB
     if bs[n_blk - 1] >= n_spans:
@@ -505,7 +555,7 @@ def _change(vY, Y, dt_nom, q, vq, X, bp, bs, rng, tot, Vb, eb, Fb, st, chg, LM, 
         # the shortest element (run.Y_scale), which the contact points cross at this speed
         dt_nom = span_step(run.Y_scale, vY, run.steps_per_element, run.dt_axial, dt_nom)
     _totals(bp, bs, n_spans, rng, tot)
-    return vY, KB, UB, dt_nom, next_event(bp, bs, span_start, span_end)
+    return vY, KB, UB, dt_nom, next_event(bp, bs, span_start, span_end), dt_win
 
 
 @jit

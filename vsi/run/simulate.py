@@ -17,10 +17,11 @@ import numpy as np
 from .. import _validate as check
 from ..core import integrator
 from ..core import layout
-from ..core.free_spans import free_vibration
+from ..core.free_spans import free_vibration, train_free_vibration
 from ..core.train_integrator import integrate_train
 from .deck import deck_rows
 from ..fem.assembly import Mesh, assemble
+from ..fem.evaluate import basis_rows
 from ..fem.modal import SpanModes, span_modes
 from ..fem.shape import QUINTIC_SCALE, QUINTIC_TABLE, contact_table, evaluate
 from ..guideway import Guideway
@@ -222,6 +223,38 @@ def _evaluation_rows(guideway: Guideway, n_el: int) -> tuple[np.ndarray, np.ndar
 FORCE_STEPS_PER_PERIOD = 40.0
 
 
+#: A mode shows at a midspan where its deflection or its filtered acceleration there exceeds
+#: this fraction of the largest mode's: the others (the antisymmetric modes, and for the
+#: acceleration those above the cut-off) are zero there up to the round-off of the modes.
+SHOWS = 1e-12
+
+
+@functools.lru_cache(maxsize=64)
+def _midspan_modes(guideway: Guideway, n_el: int) -> tuple:
+    """Per span type of a chain (:func:`vsi.fem.modal.span_modes`), the modes that show at
+    its midspan, ``sel[t, :n_sel[t]]``, with their ``u2`` there (``P_sel``) and their
+    filtered acceleration per unit modal acceleration (``A_sel``, :mod:`vsi.run.deck`)."""
+    mesh, sm = _mesh(guideway, n_el), _span_modes(guideway, n_el)
+    deck = deck_rows(mesh)
+    n_types, nb = sm.w2.shape
+    P, A = np.zeros((n_types, nb)), np.zeros((n_types, nb))
+    for t in range(n_types):
+        s = int(np.flatnonzero(sm.span_type == t)[0])
+        lo, hi = mesh.span_dofs[s]
+        S_mid = 0.5 * (mesh.span_start[s] + mesh.span_end[s])
+        P[t] = basis_rows(mesh, [S_mid], s)[0, lo:hi] @ sm.Phi[t]
+        A[t] = deck.R_acc[s, lo:hi] @ sm.Phi[t]
+    keep = ((np.abs(P) > SHOWS * np.abs(P).max(axis=1, keepdims=True))
+            | (np.abs(A) > SHOWS * np.abs(A).max(axis=1, keepdims=True)))
+    n_sel = keep.sum(axis=1).astype(np.int64)
+    sel = np.zeros((n_types, max(int(n_sel.max()), 1)), dtype=np.int64)
+    P_sel, A_sel = np.zeros(sel.shape), np.zeros(sel.shape)
+    for t in range(n_types):
+        idx = np.flatnonzero(keep[t])
+        sel[t, :len(idx)], P_sel[t, :len(idx)], A_sel[t, :len(idx)] = idx, P[t, idx], A[t, idx]
+    return sel, n_sel, P_sel, A_sel
+
+
 @functools.lru_cache(maxsize=64)
 def _static_envelope(guideway: Guideway, train: Train, n_el: int) -> np.ndarray:
     # the same for every speed of a campaign's sweep
@@ -285,11 +318,24 @@ def simulate_train(guideway: Guideway, train: Train, v0: float, motion: str,
     a0, a1 = rayleigh
     chain = guideway.layout == "simply_supported" and guideway.n_spans > 1
     split = -1 if chain else int(mesh.span_split[0])
-    out = integrate_train(mesh.span_start, mesh.span_end, mesh.h, mesh.el_dofs, n_el, table,
-                          H_el, deck.H_mid, deck.e_mid, deck.R_acc, deck.acc_rng, mesh.M_band,
-                          mesh.K_band, a0, a1, split, bp, run, capacity)
+    # on a chain, only the spans under the train are stepped (unless "integrated"): the
+    # spans' own DOF blocks; a continuous guideway is one block
+    modal = chain and opts.free_spans == "modal"
+    span_dofs = (mesh.span_dofs if modal
+                 else np.tile(np.array([0, mesh.n_dofs], dtype=np.int64), (guideway.n_spans, 1)))
+    out = integrate_train(mesh.span_start, mesh.span_end, mesh.h, mesh.el_dofs, n_el,
+                          span_dofs, table, H_el, deck.H_mid, deck.e_mid, deck.R_acc,
+                          deck.acc_rng, mesh.M_band, mesh.K_band, a0, a1, split, bp, run,
+                          capacity)
     info = out.info
     nrow = int(info[layout.TI_NROWS])
+    if modal:
+        sm = _span_modes(guideway, n_el)
+        train_free_vibration(out.hist, out.deck, nrow, out.span_rows, mesh.span_dofs,
+                             (sm.span_type, sm.Phi, sm.w2, sm.P_eval),
+                             _midspan_modes(guideway, n_el), out.q, out.vq, mesh.M_band,
+                             mesh.K_band, a0, a1,
+                             (out.span_min_u2, out.span_peak, out.span_energy, info))
     th, sh, bh = out.hist[:nrow], out.deck[:nrow], out.forces[:nrow]
     code = int(info[layout.TI_STATUS])
     status = STATUS_NAMES.get(code, "diverged")
