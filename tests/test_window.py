@@ -4,9 +4,11 @@ The window holds ``A^{-1}`` on the DOFs of the elements under a train, for the J
 a step. Its entries are checked against ``numpy.linalg.inv`` of the same step matrix on a
 real guideway mesh (both layouts), its DOF table against the mesh's, and its bookkeeping
 (a new window forgets the old one, a window too large for its storage is refused, when a
-window still serves a step). End to end: a train of ten magnets, whose Jacobians come from
-the window, still converges in one correction a step, as it does where they come from
-banded solves.
+window still serves a step). On a chain whose spans have their own DOF blocks the window
+keeps only the spans' diagonal blocks of ``S`` (the inverse has no entries between spans:
+checked on the dense inverse), one group of indices per span. End to end: a train of ten
+magnets, whose Jacobians come from the window, still converges in one correction a step, as
+it does where they come from banded solves.
 """
 
 import numpy as np
@@ -18,7 +20,7 @@ from vsi.core import layout
 from vsi.core.banded import band_cholesky
 from vsi.core.blocks import block_fields, locate_block
 from vsi.core.train_step import _jacobian, _unknowns
-from vsi.core.window import build_window, new_table, window_covers
+from vsi.core.window import G_HI, G_LO, build_window, new_table, window_covers
 from vsi.fem.assembly import assemble, band_to_dense
 from vsi.fem.shape import contact_table
 from vsi.core.records import BLOCK
@@ -38,24 +40,29 @@ def _step_matrix(layout_name):
     return mesh, band_to_dense(A), L, split
 
 
-def _build(mesh, L, split, first, last, axial, cap=None, wel=None):
+def _build(mesh, L, split, first, last, axial, cap=None, wel=None, per_span=False):
     n = mesh.n_dofs
     cap = n if cap is None else cap
     Sw = np.full((cap + 1, cap), np.nan)
     wel = new_table(mesh.el_dofs.shape[0]) if wel is None else wel
     g = np.full((2, n), -1, dtype=np.int64)
+    # the spans' own DOF blocks (a chain stepped span by span), or one block for all
+    span_dofs = (mesh.span_dofs if per_span
+                 else np.tile(np.array([0, n], dtype=np.int64), (len(mesh.span_start), 1)))
     ok = build_window(L, 0, split, n, mesh.el_dofs, first, last, axial, Sw, wel, g,
-                      np.zeros(n))
+                      np.zeros(n), span_dofs, mesh.n_el)
     assert np.all(g[0] == -1)  # the work map is left clean
     return ok, Sw, wel
 
 
-@pytest.mark.parametrize("layout_name", ["simply_supported", "continuous"])
+@pytest.mark.parametrize("layout_name, per_span", [("simply_supported", False),
+                                                  ("simply_supported", True),
+                                                  ("continuous", False)])
 @pytest.mark.parametrize("axial", [False, True])
-def test_window_is_the_inverse_on_its_dofs(layout_name, axial):
+def test_window_is_the_inverse_on_its_dofs(layout_name, per_span, axial):
     mesh, A, L, split = _step_matrix(layout_name)
     first, last = 5, 10  # across the support between the spans
-    ok, Sw, wel = _build(mesh, L, split, first, last, axial)
+    ok, Sw, wel = _build(mesh, L, split, first, last, axial, per_span=per_span)
     assert ok
     n_el = mesh.el_dofs.shape[0]
     n_w = wel[n_el, layout.WIN_NDOF]
@@ -74,7 +81,20 @@ def test_window_is_the_inverse_on_its_dofs(layout_name, axial):
     assert np.all(to_global >= 0) and len(set(to_global)) == n_w
     inv = np.linalg.inv(A)
     expected = inv[np.ix_(to_global, to_global)]
-    np.testing.assert_allclose(Sw[:n_w, :n_w], expected, rtol=1e-9,
+    # the groups: each span's elements (8 a span) with consecutive indices, or all of them
+    group = np.full(n_w, -1)
+    for e in range(first, last + 1):
+        lo, hi = wel[e, G_LO], wel[e, G_HI]
+        if not per_span:
+            assert (lo, hi) == (0, n_w)
+        assert np.all(wel[e, :10][wel[e, :10] >= 0] >= lo)
+        assert np.all(wel[e, :10][wel[e, :10] >= 0] < hi)
+        group[lo:hi] = e // 8 if per_span else 0
+    same = group[:, None] == group[None, :]
+    assert np.all(group >= 0) and same.all() != per_span
+    # what the window leaves out is zero: no coupling between the spans of a chain
+    assert np.abs(expected[~same]).max(initial=0.0) <= 1e-14 * np.abs(expected).max()
+    np.testing.assert_allclose(Sw[:n_w, :n_w][same], expected[same], rtol=1e-9,
                                atol=1e-12 * np.abs(expected).max())
 
 
@@ -100,7 +120,7 @@ def test_a_new_window_forgets_the_old_one():
     ok, Sw, wel = _build(mesh, L, split, 5, 12, False, wel=wel)
     assert ok
     assert np.all(wel[:5] == -1) and np.all(wel[13:n_el] == -1)
-    assert np.all(wel[5:13, 6:] == -1)  # no axial DOFs this time
+    assert np.all(wel[5:13, 6:10] == -1)  # no axial DOFs this time
     assert np.all(wel[5:13, :6][mesh.el_dofs[5:13, :6] >= 0] >= 0)
     _check_inverse(mesh, A, Sw, wel)
     ok, _, wel = _build(mesh, L, split, 0, 15, True, cap=20, wel=wel)
@@ -137,8 +157,10 @@ def test_when_a_window_serves_a_step():
     assert window_covers(DT, DT, bp, eb, rng, wel)[2] == -1
 
 
-@pytest.mark.parametrize("layout_name", ["simply_supported", "continuous"])
-def test_the_jacobian_from_the_window_is_the_one_from_banded_solves(layout_name):
+@pytest.mark.parametrize("layout_name, per_span", [("simply_supported", False),
+                                                  ("simply_supported", True),
+                                                  ("continuous", False)])
+def test_the_jacobian_from_the_window_is_the_one_from_banded_solves(layout_name, per_span):
     """The same state, the chord Jacobian of the train step with its compliance columns from
     the window and from banded solves over the structure (the path the window replaces):
     a magnet, a sprung magnet, a wheel (which reads the axial DOFs) and a massless force,
@@ -175,8 +197,10 @@ def test_the_jacobian_from_the_window_is_the_one_from_banded_solves(layout_name)
     act = np.zeros((n_blk, 3), dtype=np.int64)
     m, nu = _unknowns(bp, 0, n_blk, 1, act)
     assert (m, nu) == (3, 5)  # Y, lam2 of the magnets, lam1 and lam2 of the wheel
-    ok, Sw, wel = _build(mesh, L, split, eb[:, 0].min(), eb[:, 1].max() + 1, True)
-    assert ok
+    # the window reaches onto span 1 (element 8): two groups where per_span
+    ok, Sw, wel = _build(mesh, L, split, eb[:, 0].min(), eb[:, 1].max() + 1, True,
+                         per_span=per_span)
+    assert ok and eb[:, 1].max() + 1 == 8
     Sw[-1] = 0.0  # the work row
 
     def jacobian(on, S):

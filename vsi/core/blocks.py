@@ -107,10 +107,10 @@ def contact_dot(Vb, k, iv, eb, el_dofs, X, r, bp):
 
 
 @jit
-def contact_rows(out, r1, r2, f1, f2, Vb, k, iv, eb, el_dofs, X, n, c0, bp):
+def contact_rows(out, r1, r2, f1, f2, Vb, k, iv, eb, el_dofs, X, n, c0, bp, r_lo=0):
     """``out[r1, c0 + r] += f1 c1_k . X[r]`` and ``out[r2, c0 + r] += f2 c2_k . X[r]`` for the
-    rows ``r < n`` of ``X`` (``r1 < 0``: no ``c1`` row): :func:`contact_dot` of many vectors
-    at once, each DOF's weights loaded once (a Jacobian's compliance block)."""
+    rows ``r_lo <= r < n`` of ``X`` (``r1 < 0``: no ``c1`` row): :func:`contact_dot` of many
+    vectors at once, each DOF's weights loaded once (a Jacobian's compliance block)."""
     e = eb[k, iv]
     if e >= 0:
         a, b = bp[k].alpha, bp[k].beta
@@ -123,10 +123,10 @@ def contact_rows(out, r1, r2, f1, f2, Vb, k, iv, eb, el_dofs, X, n, c0, bp):
             else:  # cubic DOF: u1
                 w1, w2 = f1 * a * Vb[k, iv, 0, j], 0.0
             if r1 >= 0 and w1 != 0.0:
-                for r in range(n):
+                for r in range(r_lo, n):
                     out[r1, c0 + r] += w1 * X[r, i]
             if w2 != 0.0:
-                for r in range(n):
+                for r in range(r_lo, n):
                     out[r2, c0 + r] += w2 * X[r, i]
     hold(out, Vb, eb, el_dofs, X, bp)
 

@@ -118,7 +118,7 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, span_dofs, table, H_
                     yes, first, last, axial = window_covers(dt, dt_win, bp, eb, rng, wel)
                     if not yes and last >= 0:
                         dt_win, dt_fail = _rebuild_window(dt, dt_win, dt_fail, rng, rng_fail,
-                                                          LF[0], lo, mid, hi, el_dofs, first,
+                                                          LF[0], lo, mid, hi, geo, first,
                                                           last, axial, Sw, wel, wg, X[X_RHS])
                     wel[-1, WIN_ON] = 1 if last >= 0 and wel[-1, WIN_NDOF] > 0 else 0
                 conv, it, dY, P = train_newton(dt, Y, vY, q, LF[fi], lo, mid, hi, bp, bs, Vb,
@@ -337,7 +337,7 @@ def _keep_multipliers(st, lam_save, restore):
 
 
 @jit
-def _rebuild_window(dt, dt_win, dt_fail, rng, rng_fail, L, lo, mid, hi, el_dofs, first, last,
+def _rebuild_window(dt, dt_win, dt_fail, rng, rng_fail, L, lo, mid, hi, geo, first, last,
                     axial, Sw, wel, wg, x):
     """A new compliance window on elements ``first .. last`` and ``MARGIN`` more ahead, for
     the factor ``L`` of a step of ``dt`` (:func:`vsi.core.window.build_window`), unless one
@@ -345,8 +345,10 @@ def _rebuild_window(dt, dt_win, dt_fail, rng, rng_fail, L, lo, mid, hi, el_dofs,
     the window's step size and that of the last window found too large."""
     if dt == dt_fail and rng[0] == rng_fail[0] and rng[1] == rng_fail[1]:
         return dt_win, dt_fail
+    el_dofs, span_dofs, n_el = geo[5], geo[6], geo[3]
     if not build_window(L, lo, mid, hi, el_dofs, first,
-                        min(last + 1 + MARGIN, el_dofs.shape[0] - 1), axial, Sw, wel, wg, x):
+                        min(last + 1 + MARGIN, el_dofs.shape[0] - 1), axial, Sw, wel, wg, x,
+                        span_dofs, n_el):
         # more DOFs under the train than the window holds: not tried again before the step
         # size or the blocks on the guideway change
         dt_fail = dt

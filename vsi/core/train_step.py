@@ -36,8 +36,9 @@ from .banded import U, band_matvec, band_solve, band_solve_split
 from .blocks import (block_fields, contact_dot, contact_functions, contact_rows, has_inertia,
                      locate_block, scatter, slopes)
 from .dense import lu_factor, lu_solve
+from .window import G_HI, G_LO
 from .layout import (S_G1, S_G1Y, S_G2, S_G2Y, S_L1, S_L2, S_VY1, S_VY2, S_VZ, S_Z, T_F1OFF, T_IY,
-                     T_MOFF, T_SM, T_TR, WIN_FIRST, WIN_LAST, WIN_NDOF, WIN_ON, X_DQ, X_KQ, X_MV,
+                     T_MOFF, T_SM, T_TR, WIN_FIRST, WIN_LAST, WIN_ON, X_DQ, X_KQ, X_MV,
                      X_Q1, X_QBAR, X_RHS)
 
 
@@ -275,7 +276,6 @@ def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, h
         for iv in range(2):
             e = eb[act[a, 0], iv]
             on = on and wel[n_el, WIN_FIRST] <= e <= wel[n_el, WIN_LAST]
-    n_w = U(wel[n_el, WIN_NDOF])
     wr = Sw.shape[0] - 1  # the work row
     # compliance columns A^{-1} cbar_j of each unknown multiplier, in Z[column - o]
     for a in range(m):
@@ -291,7 +291,10 @@ def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, h
                 # the block's one or two elements; each is cleared once taken)
                 scatter(Sw, wr, Vb, j, 0, eb, wel, w1, 0.5 - w1, bp)
                 scatter(Sw, wr, Vb, j, 1, eb, wel, w1, 0.5 - w1, bp)
-                for i in range(U(0), n_w):
+                # the column on the group of the block's span alone (a chain's span, or the
+                # whole window; vsi.core.window): read only there, by the blocks of the group
+                g0, g1 = U(wel[eb[j, 1], G_LO]), U(wel[eb[j, 1], G_HI])
+                for i in range(g0, g1):
                     Z[r, i] = 0.0
                 for iv in range(2):
                     e = eb[j, iv]
@@ -301,7 +304,7 @@ def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, h
                             continue
                         w = Sw[wr, b]
                         Sw[wr, b] = 0.0
-                        for i in range(U(0), n_w):
+                        for i in range(g0, g1):
                             Z[r, i] += w * Sw[b, i]
             else:
                 for i in range(lo, hi):
@@ -323,15 +326,34 @@ def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, h
             if c1 >= 0:
                 Jm[0, c1] = st[k, S_G1Y]
                 Jm[c1, 0] = kM * J1Y
-        # the block's rows of the compliance block, from the columns in Z
+        # the block's rows of the compliance block, from the columns in Z: with the window,
+        # those of the unknowns of its group's blocks (consecutive: blocks move in order)
         if on:
-            contact_rows(Jm, c1, c2, -kM, -(kM + sK), Vb, k, 1, eb, wel, Z, nu - o, o, bp)
+            r_lo, r_hi = _group_columns(a, m, act, eb, wel)
+            contact_rows(Jm, c1, c2, -kM, -(kM + sK), Vb, k, 1, eb, wel, Z, r_hi - o, o, bp,
+                         r_lo - o)
         else:
             contact_rows(Jm, c1, c2, -kM, -(kM + sK), Vb, k, 1, eb, el_dofs, Z, nu - o, o, bp)
         if c1 >= 0:
             Jm[c1, c1] -= 1.0
         Jm[c2, c2] -= 1.0
     hold(act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, Z, Sw, wel, Jm)
+
+
+@jit
+def _group_columns(a, m, act, eb, wel):
+    """The columns ``[r_lo, r_hi)`` of the unknowns whose blocks stand on the window group of
+    active block ``a``'s (:mod:`vsi.core.window`): the others' compliance columns vanish on
+    it."""
+    g = wel[eb[act[a, 0], 1], G_LO]
+    a0 = a1 = a
+    while a0 > 0 and wel[eb[act[a0 - 1, 0], 1], G_LO] == g:
+        a0 -= 1
+    while a1 < m - 1 and wel[eb[act[a1 + 1, 0], 1], G_LO] == g:
+        a1 += 1
+    r_lo = act[a0, 1] if act[a0, 1] >= 0 else act[a0, 2]
+    hold(act, eb, wel)
+    return r_lo, act[a1, 2] + 1
 
 
 @jit

@@ -14,10 +14,18 @@ the blocks move past the window's end, which is set ``MARGIN`` elements ahead of
 block (blocks move forward). Only the DOFs the contact functions read are in it: the
 bending DOFs, and the axial ones where a block with ``alpha != 0`` is on the window.
 
-The window's DOF table ``wel`` (shape ``(n_elements + 1, 10)``, int) maps element ``e``'s
-local DOF ``j`` to its index in ``S`` (``-1``: not in the window); its last row is the
-header (``WIN_*``, :mod:`vsi.core.layout`). ``S`` is ``Sw[:n_w, :n_w]``; ``Sw`` has one more
-row, a work row for the contact functions in the window's indices.
+The window's DOF table ``wel`` (shape ``(n_elements + 1, 12)``, int) maps element ``e``'s
+local DOF ``j < 10`` to its index in ``S`` (``-1``: not in the window), and gives in columns
+``G_LO``, ``G_HI`` the indices of its group; its last row is the header (``WIN_*``,
+:mod:`vsi.core.layout`). ``S`` is ``Sw[:n_w, :n_w]``; ``Sw`` has one more row, a work row
+for the contact functions in the window's indices.
+
+On a chain of simply supported spans (each span its own DOF block) the spans do not
+interact: ``A^{-1}`` has no entries between two spans, so ``S`` is block diagonal, one group
+of consecutive indices per span, and only those blocks are computed (each column by a
+banded solve on its span alone) and read. A train over many spans then costs a product of
+a span's length per column instead of the train's (measured: HSLM-A1, 50 magnets on thirty
+20 m spans, see the README's train speed section). Elsewhere the window is one group.
 """
 
 import numpy as np
@@ -32,6 +40,9 @@ from .layout import WIN_AXIAL, WIN_FIRST, WIN_LAST, WIN_NDOF
 MARGIN = 2
 #: the largest window (DOFs): 8 MB of S; beyond it the step solves directly
 MAX_DOFS = 1024
+#: columns of ``wel`` after the local DOFs: the first and one past the last index of the
+#: element's group in the window
+G_LO, G_HI = 10, 11
 
 
 @jit
@@ -58,17 +69,20 @@ def window_covers(dt, dt_win, bp, eb, rng, wel):
 
 
 @jit
-def build_window(L, lo, mid, hi, el_dofs, first, last, axial, Sw, wel, g, x):
+def build_window(L, lo, mid, hi, el_dofs, first, last, axial, Sw, wel, g, x, span_dofs,
+                 n_el_span):
     """The window on elements ``first..last`` (with the axial DOFs where ``axial``) for the
     factor ``L`` of the step's matrix on ``[lo, hi)`` (split at ``mid``): ``wel`` and ``S`` in
-    ``Sw``. ``g`` (int, shape ``(2, n_dofs)``, ``g[0]`` all ``-1`` on entry and on return)
-    and ``x`` (``n_dofs``) are work arrays. Returns False (and no window) where the window
-    would exceed the ``Sw.shape[1]`` DOFs it can hold."""
+    ``Sw``, one group per span where the spans have their own DOF blocks ``span_dofs``
+    (``n_el_span`` elements each), else one. ``g`` (int, shape ``(2, n_dofs)``, ``g[0]`` all
+    ``-1`` on entry and on return) and ``x`` (``n_dofs``) are work arrays. Returns False (and
+    no window) where the window would exceed the ``Sw.shape[1]`` DOFs it can hold."""
     n_el = el_dofs.shape[0]
     cap = Sw.shape[1]
+    local = span_dofs[0, 1] < span_dofs[span_dofs.shape[0] - 1, 1]
     if wel[n_el, WIN_NDOF] > 0:  # forget the previous window
         for e in range(wel[n_el, WIN_FIRST], wel[n_el, WIN_LAST] + 1):
-            for j in range(10):
+            for j in range(wel.shape[1]):
                 wel[e, j] = -1
     n_w = 0
     ok = True
@@ -85,33 +99,49 @@ def build_window(L, lo, mid, hi, el_dofs, first, last, axial, Sw, wel, g, x):
                 g[1, n_w] = i
                 n_w += 1
             wel[e, j] = g[0, i]
-    if ok:
-        for b in range(n_w):
-            for i in range(lo, hi):
+    e0 = first
+    while ok and e0 <= last:
+        # the group of elements e0 .. e1 (a span's, or all), its DOFs [dlo, dhi) and indices
+        e1, dlo, dmid, dhi = last, lo, mid, hi
+        if local:
+            s = e0 // n_el_span
+            e1 = min(last, (s + 1) * n_el_span - 1)
+            dlo, dhi = span_dofs[s, 0], span_dofs[s, 1]
+            dmid = mid if dlo < mid < dhi else -1
+        b0, b1 = n_w, 0
+        for e in range(e0, e1 + 1):
+            for j in range(10):
+                if wel[e, j] >= 0:
+                    b0, b1 = min(b0, wel[e, j]), max(b1, wel[e, j] + 1)
+        for e in range(e0, e1 + 1):
+            wel[e, G_LO], wel[e, G_HI] = b0, b1
+        for b in range(b0, b1):
+            for i in range(dlo, dhi):
                 x[i] = 0.0
             x[g[1, b]] = 1.0
-            band_solve_split(L, x, x, lo, mid, hi)
-            for a in range(n_w):
+            band_solve_split(L, x, x, dlo, dmid, dhi)
+            for a in range(b0, b1):
                 Sw[b, a] = x[g[1, a]]
+        e0 = e1 + 1
     for b in range(n_w):
         g[0, g[1, b]] = -1
     if not ok:
         for e in range(first, last + 1):
-            for j in range(10):
+            for j in range(wel.shape[1]):
                 wel[e, j] = -1
         n_w = 0
     wel[n_el, WIN_FIRST] = first
     wel[n_el, WIN_LAST] = last
     wel[n_el, WIN_NDOF] = n_w
     wel[n_el, WIN_AXIAL] = 1 if axial else 0
-    hold(L, el_dofs, Sw, wel, g, x)
+    hold(L, el_dofs, Sw, wel, g, x, span_dofs)
     return ok
 
 
 @jit
 def new_table(n_el):
     """An empty window: its DOF table, ``-1`` everywhere, the header zero."""
-    wel = np.full((n_el + 1, 10), -1, dtype=np.int64)
-    for j in range(10):
+    wel = np.full((n_el + 1, 12), -1, dtype=np.int64)
+    for j in range(12):
         wel[n_el, j] = 0
     return wel
