@@ -69,24 +69,22 @@ from .window import MARGIN, MAX_DOFS, build_window, new_table, window_covers
 def integrate_train(span_start, span_end, h, el_dofs, n_el, span_dofs, table, H_el, H_mid,
                     e_mid, R_acc, acc_rng, M_band, K_band, a0, a1, mid, bp, run, capacity):
     """Run one crossing of the train ``bp`` (:data:`vsi.core.records.BLOCK`, the first block
-    first); returns a :class:`vsi.core.records.TrainCrossing`. ``span_dofs``: the spans' DOF
-    blocks (all ``[0, n_dofs)``: the whole structure stepped); ``H_mid``, ``e_mid``,
-    ``R_acc``, ``acc_rng``: the midspans' rows (:func:`_deck`, :func:`_advance_structure`);
-    ``mid``: the first axial DOF (``-1``: none, as on every chain)."""
+    first): a :class:`vsi.core.records.TrainCrossing`. ``span_dofs``: the spans' DOF blocks
+    (all ``[0, n_dofs)``: the whole structure stepped); ``H_mid``, ``e_mid``, ``R_acc``,
+    ``acc_rng``: the midspans' rows (:func:`_deck`, :func:`_advance_structure`); ``mid``: the
+    first axial DOF (``-1``: none, as on every chain)."""
     n_spans, n, n_blk = span_start.shape[0], M_band.shape[1], bp.shape[0]
     v0, dt_nom, t_max, prescribed = run.v0, run.dt, run.t_max, run.prescribed
     damped = a0 > 0.0 or a1 > 0.0
     p_tail = tail_bandwidth(M_band, K_band, mid, n)
     geo = (span_start, span_end, h, n_el, table, el_dofs, span_dofs)
     mats = (M_band, K_band, mid, p_tail)
-    th, sh, bh, info, span_speed, span_energy, span_min_u2, span_impact, span_peak, rows = (
+    th, sh, bh, info, span_speed, span_energy, span_min_u2, span_impact, span_peak, rows, outs = (
         _outputs(capacity, n_spans, n_blk))
-    outs = (info, span_speed, span_energy, span_impact, rows)
     (A_band, LF, dt_fact, LM, X, Z, Sw, wel, wg, rng_fail, act, Jm, piv, du, W, Gm, share,
      lam_save, chg, led, E, acc, rng, tot, blk, q, vq) = _workspace(M_band, bp, n_el, geo)
-    Mv, Kq = X[X_MV], X[X_KQ]  # M_b qdot and K q, kept by the loop for the next step
-    # the state: the beam at rest, the first block at the start of the first span
-    Y, vY, t = 0.0, v0, 0.0
+    # M_b qdot and K q, kept for the next step; the first block at the start of the first span
+    Mv, Kq, Y, vY, t = X[X_MV], X[X_KQ], 0.0, v0, 0.0
     bs, Vb, eb, Fb, st, target, sprung = _blocks_at_entry(bp, v0, geo, rng, tot, blk)
     lo, hi, el_lo, el_hi = blk[0], blk[1], blk[2], blk[3]  # the stepped block (_block)
     _row(th, sh, 0, t, Y, vY, 0.0, 0.0, np.nan, np.nan, 0, 1, t, Y, False, q, el_dofs, H_mid,
@@ -206,7 +204,7 @@ def _outputs(capacity, n_spans, n_blk):
     downward midspan deflection with its ``t`` and ``Y``, then the largest ``|acceleration|``
     with its ``t`` and ``Y``, and ``rows[s]``: the rows recorded as the first and as the
     last block left span ``s`` (-1: not yet; the last only where the span is then left to
-    its free vibration, :func:`_block`)."""
+    its free vibration, :func:`_block`), then the tuple ``outs`` of :func:`_change`."""
     th = np.empty((capacity, N_TH))
     sh = np.empty((capacity, 2 * n_spans))
     bh = np.full((capacity, 2 * n_blk), np.nan)
@@ -219,7 +217,8 @@ def _outputs(capacity, n_spans, n_blk):
     span_peak[:, 1:3] = np.nan
     span_peak[:, 4:6] = np.nan
     rows = np.full((n_spans, 2), -1, dtype=np.int64)
-    return th, sh, bh, info, span_speed, span_energy, span_min_u2, span_impact, span_peak, rows
+    return (th, sh, bh, info, span_speed, span_energy, span_min_u2, span_impact, span_peak, rows,
+            (info, span_speed, span_energy, span_impact, rows))
 
 
 @jit
