@@ -154,7 +154,11 @@ def test_train_energy_from_its_final_state(train_final_state, layout, motion):
     g = vsi.Guideway(spans=[12.0, 12.0], layout=layout, damping_ratio=0.02, EI=1e9, EA=5e9,
                      mass_per_length=1250.0)
     v0 = 60.0
-    r = vsi.simulate(g, train, v0, motion)
+    # the kernel's final q, qdot of every span: on a chain the default (free_spans="modal")
+    # keeps a span every block has left as it was left and follows its free vibration
+    # afterwards, so the whole chain is stepped here (tests/test_train_free_spans.py holds
+    # the modal run to this one)
+    r = vsi.simulate(g, train, v0, motion, free_spans="integrated")
     assert r.status == "exited", r.message
     s = r.summary
     mesh = assemble(g, s["elements_per_span"])

@@ -24,8 +24,8 @@ On a chain of simply supported spans (each span its own DOF block) the spans do 
 interact: ``A^{-1}`` has no entries between two spans, so ``S`` is block diagonal, one group
 of consecutive indices per span, and only those blocks are computed (each column by a
 banded solve on its span alone) and read. A train over many spans then costs a product of
-a span's length per column instead of the train's (measured: HSLM-A1, 50 magnets on thirty
-20 m spans, see the README's train speed section). Elsewhere the window is one group.
+a span's length per column instead of the train's (HSLM-A1's 50 magnets cover twenty 20 m
+spans at once: ``benchmarks/viaduct.py``). Elsewhere the window is one group.
 """
 
 import numpy as np
