@@ -43,6 +43,19 @@ class SolverOptions:
     steps_per_period, steps_per_element : float
         The two resolutions of the default ``dt`` (defaults 64 and 128; with 16 elements per
         span they put the paper's velocity drops within 0.5 % of their converged values).
+        ``steps_per_element`` is one vehicle's; a ``Train`` with inertia has its own.
+    train_steps_per_element : float
+        The passage over an element of a ``Train`` with inertia (free or prescribed motion)
+        none of whose blocks has an ``offset``, default 64: its default ``dt`` is
+        ``min(1 / (steps_per_period f_ax), 1 / (40 f_c), h / (train_steps_per_element v))``,
+        ``f_c`` the deck check's cut-off frequency (:func:`vsi.run.simulate.step_size`).
+        Measured on HSLM-A1 and A10 of magnets, sprung magnets and a bogie, 100 to 400 km/h,
+        one span and a chain of three (``benchmarks/step_convergence.py``,
+        ``docs/step_convergence.md``): the deck's acceleration (modes <= ``f_c``) and
+        deflection, the contact-force extremes (the smallest in units of the static load) and
+        the speed lost within 0.5 % of a run at an eighth of the step. A train with a block
+        with an ``offset`` keeps the one-vehicle default (``steps_per_element``); a train of
+        massless moving forces has ``1 / (40 f_c)``.
     contact : {"linear", "second_order"}
         Contact functions: the paper's linearised (20), or with the second-order terms of (22).
     t_max : float or None
@@ -75,6 +88,7 @@ class SolverOptions:
     dt: float | None = None
     steps_per_period: float = 64.0
     steps_per_element: float = 128.0
+    train_steps_per_element: float = 64.0
     contact: str = "linear"
     t_max: float | None = None
     time_limit_factor: float = 10.0
@@ -90,7 +104,7 @@ class SolverOptions:
              check.integer("elements_per_span", self.elements_per_span, low=1, high=4096))
         if self.dt is not None:
             set_(self, "dt", check.real("dt", self.dt, low=0.0, low_open=True))
-        for name in ("steps_per_period", "steps_per_element"):
+        for name in ("steps_per_period", "steps_per_element", "train_steps_per_element"):
             set_(self, name, check.real(name, getattr(self, name), low=1.0))
         set_(self, "contact", check.choice("contact", self.contact, CONTACT_ORDERS))
         if self.t_max is not None:

@@ -232,17 +232,48 @@ def step_size(train: Train, prescribed: bool, v0: float, h_min: float, f_ax: flo
               f_c: float, opts: SolverOptions) -> float:
     """The default step (s) of a train.
 
-    With inertia on the guideway, as for one block (:class:`vsi.SolverOptions`):
-    ``min(1 / (steps_per_period f_ax), h / (steps_per_element v0))``. A train of massless
-    moving forces under prescribed motion excites the structure only through its loads, and
-    the deck's response is judged up to the cut-off ``f_c``: ``1 / (FORCE_STEPS_PER_PERIOD
-    f_c)``, much larger.
+    A train of massless moving forces under prescribed motion excites the structure only
+    through its loads, and the deck's response is judged up to the cut-off ``f_c``:
+    ``1 / (FORCE_STEPS_PER_PERIOD f_c)``. A train with inertia on the guideway:
+    ``min(time_step_cap, h / (n v0))`` with ``n`` its steps per element passage
+    (:func:`train_steps_per_element`, :func:`time_step_cap`). Blocks whose contact point is
+    their centre of mass (``offset = 0``: magnets, wheels without ``Rbar``, with or without
+    a suspension): the deck's modes up to ``f_c`` resolved as for moving forces, the lowest
+    axial mode as for one vehicle, the passage over an element in ``train_steps_per_element``
+    (default 64) steps, against the one-vehicle kernel's 128: the deck's acceleration and
+    deflection, the contact-force extremes and the speed lost within 0.5 % of a run at an
+    eighth of the step, and within 1 % at 32 steps (``benchmarks/step_convergence.py``,
+    ``docs/step_convergence.md``). A
+    train with a block with an ``offset`` keeps the one-vehicle default: its contact forces
+    (and on a chain its deck acceleration) are not within 1 % of an eighth of the step even
+    there, so nothing measured supports a coarser one.
     """
     if opts.dt:
         return opts.dt
     if prescribed and train.massless:
         return 1.0 / (FORCE_STEPS_PER_PERIOD * f_c)
-    return min(1.0 / (opts.steps_per_period * f_ax), h_min / (opts.steps_per_element * v0))
+    return min(time_step_cap(train, f_ax, f_c, opts),
+               h_min / (train_steps_per_element(train, opts) * v0))
+
+
+def _no_offset(train: Train) -> bool:
+    return all(v.offset == 0.0 for v in train.vehicles)
+
+
+def train_steps_per_element(train: Train, opts: SolverOptions) -> float:
+    """Steps per element passage of the default step of a train with inertia:
+    ``opts.train_steps_per_element`` where no block has an ``offset``, else the one-vehicle
+    ``opts.steps_per_element`` (see :func:`step_size`)."""
+    return opts.train_steps_per_element if _no_offset(train) else opts.steps_per_element
+
+
+def time_step_cap(train: Train, f_ax: float, f_c: float, opts: SolverOptions) -> float:
+    """The largest default step (s) of a train with inertia at any speed:
+    ``1 / (steps_per_period f_ax)``, and where no block has an ``offset`` at most
+    ``1 / (FORCE_STEPS_PER_PERIOD f_c)``. The time loop sizes the step of each span it enters
+    from it, the speed and :func:`train_steps_per_element` (its ``span_step``)."""
+    cap = 1.0 / (opts.steps_per_period * f_ax)
+    return min(cap, 1.0 / (FORCE_STEPS_PER_PERIOD * f_c)) if _no_offset(train) else cap
 
 
 def simulate_train(guideway: Guideway, train: Train, v0: float, motion: str,
@@ -279,9 +310,10 @@ def simulate_train(guideway: Guideway, train: Train, v0: float, motion: str,
         q_scale=max(float(loads.sum()) * max(guideway.spans)**3 / (48.0 * min(guideway.EI)),
                     1e-9 * max(guideway.spans)),
         load_scale=max(float(loads.max()), float(np.abs(bp["F1"]).max()), 1.0),
-        dt_axial=1.0 / (opts.steps_per_period * f_ax),
+        # the cap and the resolution of the step of each span the train enters (step_size)
+        dt_axial=time_step_cap(train, f_ax, float(deck.f_c.max()), opts),
         steps_per_element=0.0 if (opts.dt or (prescribed and train.massless))
-        else opts.steps_per_element)
+        else train_steps_per_element(train, opts))
     a0, a1 = rayleigh
     chain = guideway.layout == "simply_supported" and guideway.n_spans > 1
     split = -1 if chain else int(mesh.span_split[0])
