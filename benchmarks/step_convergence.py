@@ -1,4 +1,4 @@
-"""Convergence in the step of trains with inertia in free motion (issue 20, item 2).
+"""Convergence in the step of trains with inertia (issue 20, item 2).
 
 Run from the project folder:  .venv/bin/python benchmarks/step_convergence.py [--quick]
 (the tables of docs/step_convergence.md: ``--csv FILE`` keeps every number).
@@ -166,7 +166,7 @@ def main(argv=None) -> int:
     # a candidate: (name, multiplier of dt0) or (name, None): the package's default step
     cands = [(f"{m:g}dt0", m) for m in ms] + [("default", None)]
     todo = [c for c in cases(args.quick) if args.only is None or args.only in c[0]]
-    print(f"vsi step convergence of trains with inertia in free motion "
+    print(f"vsi step convergence of trains with inertia "
           f"({'quick' if args.quick else 'full'}); vsi {vsi.__version__}, Python "
           f"{platform.python_version()}, {time.strftime('%Y-%m-%d %H:%M')}")
     print(f"deck of config/hslm.yaml (20 m, f1 = 4 Hz, 15 t/m, zeta = 1 %, 16 elements); "
