@@ -1,12 +1,11 @@
 """The default step of a train of moving forces (``vsi.run.simulate.step_size``): the
 deck's acceleration and deflection within 1 % of their converged values on HSLM-A1, off and
-at resonance, and blocks with inertia keeping the one-vehicle default."""
+at resonance. Blocks with inertia: tests/test_train_default_step.py."""
 
 import numpy as np
 import pytest
 
 import vsi
-from vsi import Train, Vehicle
 from vsi.run.simulate import FORCE_STEPS_PER_PERIOD
 from vsi.trains import hslm
 
@@ -24,11 +23,3 @@ def test_moving_force_default_step_is_converged_to_one_percent(kmh):
     for key in ("max_deck_acceleration", "max_deflection_midspan"):
         assert r.summary[key] == pytest.approx(ref.summary[key], rel=1e-2), key
 
-
-def test_blocks_with_inertia_keep_the_vehicle_default():
-    g = vsi.Guideway(spans=[24.0], EI=1e9, EA=5e9, mass_per_length=1250.0,
-                     layout="simply_supported")
-    m = Vehicle(model="magnet_c", mass=3000.0, force_y=-600e3)
-    a = vsi.simulate(g, m, 50.0)
-    b = vsi.simulate(g, Train([m, m], [0.0, 5.0]), 50.0)
-    assert b.summary["dt"] == a.summary["dt"]

@@ -28,10 +28,13 @@ KEYS = ("exit_speed", "energy_to_structure", "max_deflection", "impact_energy_lo
 def test_one_block_train_is_the_vehicle(layout, spans, vehicle, motion):
     """The train kernel solves the same discrete equations as the one-vehicle kernel with
     other linear algebra (Newton on the multipliers rather than on the structure's DOFs near
-    the contact): the two agree to what Newton's tolerance (1e-10) leaves, 1e-8 relative."""
+    the contact): the two agree to what Newton's tolerance (1e-10) leaves, 1e-8 relative, at
+    the same step (a train's default passes an element in 64 steps where it can, one vehicle's
+    in 128: tests/test_train_default_step.py)."""
     g = vsi.Guideway(spans=spans, layout=layout, **PAPER)
     a = vsi.simulate(g, vehicle, 50.0, motion)
-    b = vsi.simulate(g, Train.of(vehicle), 50.0, motion)
+    b = vsi.simulate(g, Train.of(vehicle), 50.0, motion, train_steps_per_element=128.0)
+    assert b.summary["dt"] == a.summary["dt"]
     assert a.status == b.status == "exited"
     for key in KEYS:
         assert b.summary[key] == pytest.approx(a.summary[key], rel=1e-8, abs=1e-9), key
