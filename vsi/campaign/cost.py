@@ -11,11 +11,17 @@ guideway but one span's on a chain of simply supported spans, whose spans left b
 in their modes. ``f_ax = sqrt(EA / A_p) / (4 L_ax)`` is the lowest axial frequency of a bar
 fixed at one end, ``L_ax`` the whole guideway (continuous) or one span (chain).
 
-A train (a case with ``n_axles``) steps the whole structure until its last block has left,
-``(L_total + train_length) / (v0 dt)`` steps, each ``TRAIN_STEP_S + DOF_S x n_unknowns +
-BLOCK_S x n_axles`` (every block's load and contact each step; Newton on the multipliers makes
-a block with inertia ``INERTIA_FACTOR`` times dearer); its step is ``1 / (40 f_c)`` for
-massless moving forces under prescribed motion, else the rule above. The constants
+A train (a case with ``n_axles``) is stepped until its last block has left,
+``(L_total + train_length) / (v0 dt)`` steps, each ``TRAIN_STEP_S + DOF_S x n_stepped +
+BLOCK_S x n_on`` (every block on the guideway loads it and has its contact evaluated each
+step; Newton on the multipliers makes a block with inertia ``INERTIA_FACTOR`` times dearer;
+a block on the approach or departure costs nothing). ``n_on`` is the blocks on the guideway
+on average over the travel, ``n_axles L_total / (L_total + train_length)``; ``n_stepped``
+every unknown of a continuous guideway, on a chain those of the spans under the train,
+``min(n_spans, train_length / L + 1)``. Its step is ``1 / (40 f_c)`` for massless moving
+forces under prescribed motion; for blocks with inertia the finest of ``1 / (40 f_c)``, the
+axial rule above and ``train_steps_per_element`` (64) per element passage (a block with an
+``offset``: ``steps_per_element``, as :func:`vsi.run.simulate.step_size`). The constants
 were fitted to the default campaign's cases on the 2-core reference machine
 (``benchmarks/campaign.py`` prints the measured costs next to these estimates).
 """
@@ -62,14 +68,22 @@ def estimated_cost_s(cases: pd.DataFrame, solver: dict | None = None) -> pd.Seri
     unknowns = (5.0 * n_el + 3.0) * np.where(chain, 1.0, n)
     cost = CASE_S + n * steps_per_span * (STEP_S + DOF_S * unknowns)
     if "n_axles" in cases.columns:
-        cost = _train_cost(cases, solver, n_el, steps_per_span / L)
+        steps_per_m = steps_per_span / L
+        if not solver.get("dt"):
+            offset = cases["offset"].to_numpy(dtype=float) if "offset" in cases.columns else 0.0
+            per_el = np.where(offset > 0.0, _option(solver, "steps_per_element", 128.0),
+                              _option(solver, "train_steps_per_element", 64.0))
+            steps_per_m = np.maximum(per_el * n_el / L,
+                                     _option(solver, "steps_per_period", 64.0) * f_ax / v0)
+        cost = _train_cost(cases, solver, n_el, steps_per_m)
     return pd.Series(cost, index=cases.index, name="estimated_cost_s")
 
 
 def _train_cost(cases: pd.DataFrame, solver: dict, n_el: float,
                 steps_per_m: np.ndarray) -> np.ndarray:
-    """Estimated wall time (s) of every case of a train campaign; ``steps_per_m`` the
-    one-vehicle rule's steps per metre."""
+    """Estimated wall time (s) of every case of a train campaign; ``steps_per_m`` the steps
+    per metre of a train with inertia by the resolution of the element passage and of the
+    axial mode (the cut-off's is added here)."""
     from .railway import frequencies_of
 
     n = cases["n_spans"].to_numpy(dtype=float)
@@ -81,11 +95,15 @@ def _train_cost(cases: pd.DataFrame, solver: dict, n_el: float,
     if solver.get("dt"):
         steps = travel / (v0 * float(solver["dt"]))
     else:
-        f_c = np.array([frequencies_of(c, int(n_el))[1]
-                        for c in cases.to_dict("records")]) if force.any() else 0.0
-        steps = np.where(force, travel * FORCE_STEPS_PER_PERIOD * f_c / v0, travel * steps_per_m)
-    per_step = TRAIN_STEP_S + DOF_S * (5.0 * n_el + 3.0) * n \
-        + BLOCK_S * axles * np.where(force, 1.0, INERTIA_FACTOR)
+        f_c = np.array([frequencies_of(c, int(n_el))[1] for c in cases.to_dict("records")])
+        by_fc = travel * FORCE_STEPS_PER_PERIOD * f_c / v0
+        steps = np.where(force, by_fc, np.maximum(by_fc, travel * steps_per_m))
+    chain = (cases["layout"] == "simply_supported").to_numpy() & (n > 1)
+    length = np.nan_to_num(cases["train_length"].to_numpy(dtype=float))
+    stepped = np.where(chain, np.minimum(n, length / L + 1.0), n)
+    on = axles * n * L / travel
+    per_step = TRAIN_STEP_S + DOF_S * (5.0 * n_el + 3.0) * stepped \
+        + BLOCK_S * on * np.where(force, 1.0, INERTIA_FACTOR)
     return CASE_S + steps * per_step
 
 
