@@ -87,10 +87,10 @@ def test_the_shipped_viaduct_campaign_is_valid_and_has_the_ten_trains_free_over_
     merged = {**base, **user, "guideway": {**base["guideway"], **user["guideway"]}}
     cfg = cc.validate(merged, SCHEMA)
     cases = case_table(cfg)
-    # 200, 250, ..., 400 km/h and the first resonance speed 4 D m/s = 14.4 D km/h of each
+    # 250, 300, 350, 400 km/h and the first resonance speed 4 D m/s = 14.4 D km/h of each
     # train, D = 18 ... 27 m: 259.2 ... 388.8 km/h, all inside; the second (7.2 D <= 194.4)
-    # none: 10 x (5 + 1) cases
-    assert len(cases) == 60
+    # none: 10 x (4 + 1) cases
+    assert len(cases) == 50
     assert sorted(cases.loc[cases["resonance_order"] == 1, "speed_kmh"]) == pytest.approx([
         14.4 * D for D in range(18, 28)], rel=1e-5)
     assert cfg["motion"] == "free" and cfg["guideway"]["n_spans"] == 30

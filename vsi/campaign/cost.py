@@ -14,8 +14,9 @@ fixed at one end, ``L_ax`` the whole guideway (continuous) or one span (chain).
 A train (a case with ``n_axles``) is stepped until its last block has left,
 ``(L_total + train_length) / (v0 dt)`` steps, each ``TRAIN_STEP_S + DOF_S x n_stepped +
 BLOCK_S x n_on`` (every block on the guideway loads it and has its contact evaluated each
-step; Newton on the multipliers makes a block with inertia ``INERTIA_FACTOR`` times dearer;
-a block on the approach or departure costs nothing). ``n_on`` is the blocks on the guideway
+step; Newton on the multipliers makes a block with inertia ``INERTIA_FACTOR`` times dearer,
+and its dense Jacobian adds ``INERTIA_PAIR_S x n_on^2``; a block on the approach or
+departure costs nothing). ``n_on`` is the blocks on the guideway
 on average over the travel, ``n_axles L_total / (L_total + train_length)``; ``n_stepped``
 every unknown of a continuous guideway, on a chain those of the spans under the train,
 ``min(n_spans, train_length / L + 1)``. Its step is ``1 / (40 f_c)`` for massless moving
@@ -39,6 +40,10 @@ CASE_S = 0.005  # s per case: building the guideway, the history, the down-sampl
 TRAIN_STEP_S = 5.0e-6  # s per step of a train, besides its unknowns and blocks
 BLOCK_S = 0.2e-6  # s per step and block of a train of moving forces
 INERTIA_FACTOR = 10.0  # a block with inertia (Newton on its multiplier) against a moving force
+#: s per step and square of the blocks with inertia on the guideway: the dense Jacobian of
+#: their multipliers and its rows (measured: HSLM-A1 as magnets at 300 km/h costs 6.7, 21 and
+#: 387 us a step over 1, 3 and 30 spans of 20 m, with 2.4, 6.6 and 30 blocks on on average)
+INERTIA_PAIR_S = 0.38e-6
 FORCE_STEPS_PER_PERIOD = 40.0  # steps per period of the deck's cut-off f_c (moving forces)
 #: Start-up of a batch job (interpreter, imports, loading the kernels), s; measured about 2 s.
 BATCH_STARTUP_S = 2.0
@@ -103,7 +108,7 @@ def _train_cost(cases: pd.DataFrame, solver: dict, n_el: float,
     stepped = np.where(chain, np.minimum(n, length / L + 1.0), n)
     on = axles * n * L / travel
     per_step = TRAIN_STEP_S + DOF_S * (5.0 * n_el + 3.0) * stepped \
-        + BLOCK_S * on * np.where(force, 1.0, INERTIA_FACTOR)
+        + np.where(force, BLOCK_S * on, BLOCK_S * INERTIA_FACTOR * on + INERTIA_PAIR_S * on**2)
     return CASE_S + steps * per_step
 
 

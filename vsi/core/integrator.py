@@ -118,9 +118,8 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
     status, cause, fail_t, lost, lost_at = RUNNING, FAIL_NONE, np.nan, False, np.nan
 
     while status == RUNNING:
-        # the history grows here, between runs of steps, so that the step loop never rebinds
-        # it (a rebound array costs reference counts at every pass); a step records one row,
-        # two at a change of span
+        # the history grows between runs of steps, so that the step loop never rebinds it (a
+        # rebound array costs reference counts at every pass): a step records one or two rows
         hist = grow(hist, nrow, 2)
         while status == RUNNING and nrow + 2 <= hist.shape[0]:
             if steps >= run.max_steps or t >= t_max - 1e-12 * dt_nom:
@@ -165,8 +164,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
                 if not retry:
                     break
             if not ok:
-                status = DIVERGED
-                fail_t = t
+                status, fail_t = DIVERGED, t
                 break
 
             # accept the step
@@ -176,8 +174,7 @@ def integrate(span_start, span_end, h, el_dofs, n_el, span_dofs, span_split, tab
             Y, vY, y1, y2, vy1, vy2, v_mid, P, Wext, Wdrv = _advance_vehicle(
                 Fs, Y, vY, y1, y2, vy1, vy2, dY, dt, prescribed, v0, G1Y, G2Y, lam1, lam2,
                 alpha, beta, Rbar, so, F1, F2, TR, Wext, Wdrv)
-            t = t + dt
-            steps += 1
+            t, steps = t + dt, steps + 1
             _end_becomes_start(Fs, V)
             e0 = e1
             kb2, ub2 = band_pair_matvec(M_band, K_band, vq, q, Mv, Kq, lo, hi, mid, p_tail)
