@@ -310,3 +310,26 @@ def test_a_train_case_that_fails_is_a_row_with_its_status_and_no_blocks(monkeypa
     assert set(table["case_id"]) == {rows["case_id"].iloc[0]} and len(table) == 50
     # a train's history keeps points_per_span rows per span over the whole crossing
     assert len(hist) == 10 and set(hist["case_id"]) == {rows["case_id"].iloc[0]}
+
+
+def test_a_free_train_campaign_draws_the_speed_lost_and_where_the_energy_went(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from vsi.campaign import deck_figures, figures
+
+    assert "train_energy" not in figures.names(config())  # moving forces, prescribed
+    cfg = config(motion="free")
+    assert "train_energy" in figures.names(cfg)
+    # the stack is the ledger's destinations: a case of 1 + 2 + 3 + 4 MJ stacks to 10 MJ
+    cases = pd.DataFrame({"train": ["HSLM-A1", "HSLM-A1"], "speed_kmh": [250.0, 300.0],
+                          "entry_speed": [250 / 3.6, 300 / 3.6], "status": "exited",
+                          "motion": "free", "velocity_drop_pct": [0.2, 0.1],
+                          "dissipated_energy": [1e6, 0.0], "impact_energy_loss": [2e6, 0.0],
+                          "energy_to_structure": [3e6, 0.0], "dissipated_suspension": [4e6, 0.0]})
+    plt = figures.pyplot()
+    fig, axs = plt.subplots(1, 2)
+    deck_figures.draw_train_energy(axs, cases, cfg)
+    tops = [p.get_y() + p.get_height() for p in axs[1].patches]
+    plt.close(fig)
+    assert max(tops) == pytest.approx(10.0)

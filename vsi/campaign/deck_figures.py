@@ -18,6 +18,7 @@ TITLES = {
     "deck_deflection": "Largest midspan deflection against speed, per train and enveloped",
     "deck_daf": "Dynamic factor 1 + phi'_dyn against speed, per train and enveloped",
     "interaction": "How the interaction changes the deck's response: paired differences",
+    "train_energy": "The speed each train loses, and where its kinetic energy went",
 }
 ENVELOPES = {"deck_acceleration": ("max_deck_acceleration", 1.0,
                                    "largest deck acceleration (m/s²)"),
@@ -28,8 +29,53 @@ ENVELOPES = {"deck_acceleration": ("max_deck_acceleration", 1.0,
 
 def names(config: dict) -> tuple[str, ...]:
     """The deck figures of a train campaign: the paired one only where ``model`` or ``motion``
-    is swept over two values or more."""
-    return tuple(n for n in TITLES if n != "interaction" or verdict.paired_axes(config))
+    is swept over two values or more, the train's energy only where some cases run in free
+    motion."""
+    motions = set(config["sweep"].get("motion", [config["motion"]]))
+    return tuple(n for n in TITLES if (n != "interaction" or verdict.paired_axes(config))
+                 and (n != "train_energy" or "free" in motions))
+
+
+#: the ledger's destinations of the kinetic energy a train loses in free motion: column,
+#: label (J in cases.parquet)
+DESTINATIONS = (("dissipated_energy", "the deck's damping"),
+                ("impact_energy_loss", "impacts at the changes of span"),
+                ("energy_to_structure", "left in the structure"),
+                ("dissipated_suspension", "the suspensions' dampers"))
+
+
+def draw_train_energy(axs, cases: pd.DataFrame, config: dict) -> None:
+    """Left: the speed lost (% of the entry speed) against speed, one line per train (free
+    motion). Right: for each train at the speed where it loses the most, its lost kinetic
+    energy split by the ledger into the deck's damping, the impacts at the changes of span,
+    the energy left in the structure and the suspensions' dampers (MJ, stacked)."""
+    sub = held(cases, config, ["train", "entry_speed"])
+    if "motion" in sub.columns:
+        sub = sub[sub["motion"] == "free"]
+    left, right = axs
+    if not len(sub):
+        for ax in axs:
+            ax.text(0.5, 0.5, "no data", ha="center", va="center", transform=ax.transAxes)
+        return
+    for train, g in sub.groupby("train", sort=False):
+        g = g.sort_values("speed_kmh")
+        left.plot(g["speed_kmh"], g["velocity_drop_pct"], lw=0.9, marker=".", label=str(train))
+    left.set(xlabel="speed (km/h)", ylabel="speed lost (% of the entry speed)")
+    left.legend(fontsize=6, ncol=2)
+    worst = sub.loc[sub.groupby("train", sort=False)["velocity_drop_pct"].idxmax()]
+    x = np.arange(len(worst))
+    bottom = np.zeros(len(worst))
+    for col, label in DESTINATIONS:
+        if col not in worst.columns:
+            continue
+        v = np.nan_to_num(worst[col].to_numpy(dtype=float)) / 1e6
+        right.bar(x, v, bottom=bottom, label=label)
+        bottom += v
+    right.set_xticks(x, [f"{t}\n{s:.0f}" for t, s in zip(worst["train"], worst["speed_kmh"])],
+                     fontsize=6)
+    right.set(ylabel="kinetic energy lost (MJ)",
+              xlabel="train and speed (km/h) of its largest loss")
+    right.legend(fontsize=6)
 
 
 def held(cases: pd.DataFrame, config: dict, free: list[str]) -> pd.DataFrame:

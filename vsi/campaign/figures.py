@@ -266,12 +266,14 @@ def draw_all(cases_path: str, spans_path: str, histories_path: str, outputs: dic
 def _draw_train_figures(plt, cases, outputs, config) -> None:
     figs = {}
     for name in outputs:
-        wide = name == "interaction"
+        wide = name in ("interaction", "train_energy")
         fig, axs = plt.subplots(1, 2 if wide else 1, figsize=(12.8 if wide else 6.4, 4.0),
                                 squeeze=False)
         fig.suptitle(TITLES[name], fontsize=10)
         if name in deck_figures.ENVELOPES:
             deck_figures.draw_envelope(axs[0][0], cases, config, name)
+        elif name == "train_energy":
+            deck_figures.draw_train_energy(axs[0], cases, config)
         elif wide:
             deck_figures.draw_interaction(axs[0], cases, config)
         else:
