@@ -19,7 +19,7 @@ guideway), ``Fb[k, r, f]`` field values (rows: 0 start with ``q0``, 1 end with `
 """
 
 from ._jit import hold, jit
-from .kinematics import fields, locate
+from .kinematics import fields, point_basis
 
 
 @jit
@@ -34,35 +34,16 @@ def has_inertia(bp, k):
 @jit
 def locate_block(Y, k, iv, bp, bs, Vb, eb, span_start, h, n_el, table):
     """Shape functions of block ``k`` at the nominal position ``Y`` into ``Vb[k, iv]``: those
-    of :func:`vsi.core.kinematics.point_basis`, as the same bits, but only the fields the
+    of :func:`vsi.core.kinematics.point_basis`, but only the fields the
     block's contact functions read. The axial ones (``f = 0..2``) only where it reads
     ``u1`` (``alpha != 0``), the curvature ``u2_SS`` (``f = 5``) only where it reads
     ``u2_S`` in ``g1`` (``beta != 0``; ``u2_SS`` then enters only as ``beta u2_SS`` in
     :func:`slopes`, zero either way); the others stay zero (a magnet_c: two fields of six).
     """
-    s = bs[k]
-    V = Vb[k]
-    e, xi = locate(Y - bp[k].pos, s, span_start, h, n_el, span_start.shape[0])
-    if e < 0:
-        for f in range(6):
-            for j in range(10):
-                V[iv, f, j] = 0.0
-    else:
-        x2 = xi * xi
-        x3 = x2 * xi
-        x4 = x3 * xi
-        x5 = x4 * xi
-        for f in range(3 if bp[k].alpha != 0.0 else 0):
-            for j in range(6, 10):
-                V[iv, f, j] = (table[s, f, 0, j] + table[s, f, 1, j] * xi
-                               + table[s, f, 2, j] * x2 + table[s, f, 3, j] * x3)
-        for f in range(3, 6 if bp[k].beta != 0.0 else 5):
-            for j in range(6):
-                V[iv, f, j] = (table[s, f, 0, j] + table[s, f, 1, j] * xi
-                               + table[s, f, 2, j] * x2 + table[s, f, 3, j] * x3
-                               + table[s, f, 4, j] * x4 + table[s, f, 5, j] * x5)
+    e = point_basis(Y - bp[k].pos, bs[k], span_start, h, n_el, span_start.shape[0], table,
+                    Vb[k], iv, bp[k].alpha != 0.0, bp[k].beta != 0.0)
     eb[k, iv] = e
-    hold(bp, bs, Vb, eb, span_start, h, table, V)
+    hold(bp, bs, Vb, eb, span_start, h, table)
     return e
 
 

@@ -42,14 +42,16 @@ def locate(Y, s, span_start, h, n_el, n_spans):
 
 
 @jit_inline
-def point_basis(Y, s, span_start, h, n_el, n_spans, table, V, iv, axial=True):
+def point_basis(Y, s, span_start, h, n_el, n_spans, table, V, iv, axial=True, curvature=True):
     """Fill ``V[iv, f, k]`` with field ``f`` of local DOF ``k`` at ``Y``.
 
     ``table``: the per-span coefficients of :func:`vsi.fem.shape.contact_table`. Only the
     blocks a field can have (axial fields on the cubic DOFs 6..9, bending fields on the
     quintic DOFs 0..5) are written; the others must be zero in ``V`` from the start.
     Without ``axial`` (a contact that does not read ``u1``) the axial fields are not
-    written either. Returns the element index (``-1``: off the guideway, all zero).
+    written either, and without ``curvature`` (one that reads ``u2_SS`` only times a zero
+    ``beta``) the curvature ``u2_SS`` (``f = 5``) is not. Returns the element index (``-1``:
+    off the guideway, all zero).
     """
     e, xi = locate(Y, s, span_start, h, n_el, n_spans)
     if e < 0:
@@ -65,7 +67,7 @@ def point_basis(Y, s, span_start, h, n_el, n_spans, table, V, iv, axial=True):
             for k in range(6, 10):
                 V[iv, f, k] = (table[s, f, 0, k] + table[s, f, 1, k] * xi
                                + table[s, f, 2, k] * x2 + table[s, f, 3, k] * x3)
-        for f in range(3, 6):
+        for f in range(3, 6 if curvature else 5):
             for k in range(6):
                 V[iv, f, k] = (table[s, f, 0, k] + table[s, f, 1, k] * xi
                                + table[s, f, 2, k] * x2 + table[s, f, 3, k] * x3
