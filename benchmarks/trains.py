@@ -42,9 +42,10 @@ STEP = 5e-5  # s: the step of section 2
 L, F1, MU = 20.0, 4.0, 15000.0
 
 
-def hslm_span() -> vsi.Guideway:
+def hslm_span(n_spans: int = 1) -> vsi.Guideway:
+    """The deck of ``config/hslm.yaml`` (f1 = 4 Hz), ``n_spans`` simply supported spans."""
     EI = (2.0 * np.pi * F1 / (np.pi / L) ** 2) ** 2 * MU
-    return vsi.Guideway(spans=[L], EI=EI, EA=1e10, mass_per_length=MU,
+    return vsi.Guideway(spans=[L] * n_spans, EI=EI, EA=1e10, mass_per_length=MU,
                         layout="simply_supported", damping_ratio=0.01)
 
 
@@ -145,9 +146,7 @@ def section_step_sizes(rounds: int) -> None:
 
 
 def section_viaduct(rounds: int) -> None:
-    EI = (2.0 * np.pi * F1 / (np.pi / L) ** 2) ** 2 * MU
-    g30 = vsi.Guideway(spans=[L] * 30, EI=EI, EA=1e10, mass_per_length=MU,
-                       layout="simply_supported", damping_ratio=0.01)
+    g30 = hslm_span(30)
     print(f"\n3. a viaduct of thirty {L:g} m simply supported spans (the deck of 1.), "
           f"CPU time, median of {rounds} interleaved rounds")
     runs = {"moving forces": lambda: vsi.simulate(g30, hslm("A1"), SPEED, "prescribed"),
