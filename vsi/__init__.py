@@ -8,6 +8,7 @@ an energy-conserving implicit integrator. See ``vsi.simulate``.
 from ._version import __version__
 from .cache import warm_cache
 from .guideway import Guideway
+from .irregularity import Irregularity  # noqa: F401  (from vsi import Irregularity)
 from .reference.modes import natural_frequencies
 from .options import SolverOptions
 from .run.result import UNITS, SimulationResult
