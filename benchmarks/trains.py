@@ -22,6 +22,9 @@ runs compared in a ratio are interleaved round by round, so that both see the sa
    runs over one span. Runs interleaved round by round; times are the process's CPU time
    (``time.process_time``: the kernels run on one thread), so that a busy machine's waits for
    a core are not counted.
+4. A track profile: HSLM-A1 as free ``magnet_c`` blocks over the span of 1., with and without
+   an FRA class 5 profile (CPU time per step, interleaved), and the time to generate a 20 km
+   profile with its kernel table. ``--sections 4`` runs this one alone.
 """
 
 from __future__ import annotations
@@ -177,18 +180,58 @@ def section_viaduct(rounds: int) -> None:
           f"{'met' if r <= 1.5 else 'NOT met'})")
 
 
+def section_profile(rounds: int) -> None:
+    g = hslm_span()
+    profile = vsi.Irregularity.from_psd("fra", track_class=5, seed=1)
+    rough = vsi.Guideway(spans=g.spans, EI=g.EI, EA=g.EA, mass_per_length=g.mass_per_length,
+                         layout=g.layout, damping_ratio=g.damping_ratio, irregularity=profile)
+    print("\n4. a track profile: HSLM-A1 as free magnet_c blocks, 300 km/h, over the span of "
+          f"1. with and without an FRA class 5 profile (seed 1), CPU time, median of {rounds} "
+          "interleaved rounds")
+    train = hslm("A1", model="magnet_c")
+    runs = {"smooth": lambda: vsi.simulate(g, train, SPEED, "free"),
+            "FRA class 5": lambda: vsi.simulate(rough, train, SPEED, "free")}
+    t, out = _interleaved(runs, rounds)
+    us = {k: 1e6 * t[k] / out[k].summary["n_steps"] for k in runs}
+    for k in runs:
+        s = out[k].summary
+        print(f"   {k:12s} {s['n_steps']:6d} steps {us[k]:8.2f} us/step, deck acc. "
+              f"{s['max_deck_acceleration']:.4f} m/s2, contact-force ratio "
+              f"{s['max_contact_force_ratio']:.4f}, residual {s['energy_residual']:.1e}")
+    r = us["FRA class 5"] / us["smooth"]
+    print(f"   a step with the profile / without = {r:.3f}   (target <= 1.15: "
+          f"{'met' if r <= 1.15 else 'NOT met'})")
+    times = []
+    for seed in range(2, 2 + max(rounds, 3)):
+        t0 = time.perf_counter()
+        p = vsi.Irregularity.from_psd("fra", track_class=5, seed=seed, length=20000.0)
+        s0, ds, coef = p.kernel_table(0.0, 20000.0)
+        times.append(time.perf_counter() - t0)
+    gen = statistics.median(times)
+    print(f"   a 20 km FRA class 5 profile and its kernel table ({coef.shape[0]} cells of "
+          f"{ds:g} m): {1e3 * gen:.0f} ms, median of {len(times)} seeds   (target < 1 s: "
+          f"{'met' if gen < 1.0 else 'NOT met'})")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer repeats")
+    ap.add_argument("--sections", nargs="*", type=int, default=[1, 2, 3, 4],
+                    help="the sections to run (default: all)")
     args = ap.parse_args(argv)
     repeats = 3 if args.quick else 9
     print(f"vsi train benchmark ({'quick' if args.quick else 'full'}); vsi {vsi.__version__}, "
           f"Python {platform.python_version()}, {platform.machine()}, "
           f"{time.strftime('%Y-%m-%d')}\n")
-    section_hslm(repeats)
-    section_blocks(repeats)
-    section_step_sizes(repeats)
-    section_viaduct(3 if args.quick else 5)
+    if 1 in args.sections:
+        section_hslm(repeats)
+    if 2 in args.sections:
+        section_blocks(repeats)
+        section_step_sizes(repeats)
+    if 3 in args.sections:
+        section_viaduct(3 if args.quick else 5)
+    if 4 in args.sections:
+        section_profile(repeats)
     return 0
 
 

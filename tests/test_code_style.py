@@ -84,7 +84,8 @@ def test_the_loop_finder_finds_a_loop():
 
 
 # every name a user imports from the top of the package, whichever folder it lives in
-PUBLIC = ("Guideway", "Vehicle", "Train", "Suspension", "SolverOptions", "SimulationResult",
+PUBLIC = ("Guideway", "Vehicle", "Train", "Suspension", "Irregularity", "SolverOptions",
+          "SimulationResult",
           "simulate", "natural_frequencies", "static_deflection", "max_static_deflection",
           "warm_cache", "UNITS", "__version__", "analytic", "eurocode", "modes", "statics",
           "trains")

@@ -133,7 +133,9 @@ def test_block_forces_long_format():
     g = vsi.Guideway(spans=[24.0], layout="simply_supported", **PAPER)
     r = vsi.simulate(g, Train([MAGNET_C, MAGNET_C], [0.0, 6.0]), 60.0, "free")
     f = r.block_forces
-    assert list(f.columns) == ["t", "block", "contact_force_x", "contact_force_y"]
+    assert list(f.columns) == ["t", "block", "contact_force_x", "contact_force_y",
+                               "profile_elevation"]
+    assert (f["profile_elevation"] == 0.0).all()  # a smooth track
     assert set(f["block"]) == {1, 2}
     # the second block is on the span from t = 6/60 s (about) until about (24 + 6)/60 s
     t2 = f.loc[f["block"] == 2, "t"]

@@ -8,7 +8,7 @@ an energy-conserving implicit integrator. See ``vsi.simulate``.
 from ._version import __version__
 from .cache import warm_cache
 from .guideway import Guideway
-from .irregularity import Irregularity  # noqa: F401  (from vsi import Irregularity)
+from .irregularity import Irregularity
 from .reference.modes import natural_frequencies
 from .options import SolverOptions
 from .run.result import UNITS, SimulationResult
@@ -20,4 +20,4 @@ from .reference import analytic, eurocode, modes, statics  # noqa: F401  (from v
 
 __all__ = ["Guideway", "Vehicle", "SolverOptions", "SimulationResult", "simulate",
            "natural_frequencies", "static_deflection", "max_static_deflection",
-           "warm_cache", "UNITS", "__version__", "Train", "Suspension"]
+           "warm_cache", "UNITS", "__version__", "Train", "Suspension", "Irregularity"]

@@ -26,6 +26,18 @@ def real(name: str, value, *, low: float | None = None, high: float | None = Non
     return x
 
 
+def number_text(name: str, text: str) -> float:
+    """A table cell ``text`` (a CSV file's) as a finite float, or a ``ValueError`` naming the
+    cell ``name`` (the caller's prefix says where: the file, the row)."""
+    try:
+        x = float(text)
+    except ValueError:
+        raise ValueError(f"{name} = {text!r}: expected a number") from None
+    if not math.isfinite(x):
+        raise ValueError(f"{name} = {text!r}: must be a finite number")
+    return x
+
+
 def _range_tail(high, high_open) -> str:
     return "" if high is None else f" and {'<' if high_open else '<='} {high:g}"
 

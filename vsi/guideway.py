@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -51,6 +51,11 @@ class Guideway:
         ``f_c`` (``vsi.reference.eurocode.cutoff_frequency``), every mode the acceleration
         check counts is damped at most as the ratio says (e.g. ``f_c = 9 f1``: 0.6 of it at
         ``3 f1``), the conservative side of the check.
+    irregularity : vsi.Irregularity or None
+        The track's elevation profile ``r(s)`` (m, up) along the whole track coordinate (the
+        approach ``s < 0``, the spans, the departure); ``None``: a smooth track. Every block
+        with a mass or a suspension rides it (its vertical position is ``u2 + r``); a massless
+        moving force does not feel it (formulation note, Sec. 7).
 
     Scalars are stored expanded to tuples with one entry per span.
     """
@@ -62,6 +67,7 @@ class Guideway:
     layout: str = "continuous"
     damping_ratio: float = 0.0
     damping_f2: float | None = None
+    irregularity: object = None
     n_spans: int = field(init=False, repr=False)
 
     def __post_init__(self):
@@ -88,6 +94,20 @@ class Guideway:
         if self.damping_f2 is not None:
             set_(self, "damping_f2", check.real("damping_f2", self.damping_f2, low=0.0,
                                                 low_open=True))
+        if self.irregularity is not None:
+            from .irregularity import Irregularity
+
+            if not isinstance(self.irregularity, Irregularity):
+                raise ValueError(f"irregularity = {self.irregularity!r}: expected a "
+                                 "vsi.Irregularity or None (a smooth track)")
+
+    @property
+    def structure(self) -> "Guideway":
+        """The guideway without its profile: what the structure's matrices, modes and
+        frequencies depend on (the key of their caches)."""
+        if self.irregularity is None:
+            return self
+        return replace(self, irregularity=None)
 
     @property
     def length(self) -> float:

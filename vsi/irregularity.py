@@ -629,12 +629,9 @@ def _parse_csv(path: str, raw: bytes) -> _Measured:
         for name, c in zip(CSV_COLUMNS, cols):
             cell = row[c].strip() if c < len(row) else ""
             try:
-                v = float(cell)
-            except ValueError:
-                raise ValueError(f"{path}: {where}: {name} = {cell!r} is not a number") from None
-            if not math.isfinite(v):
-                raise ValueError(f"{path}: {where}: {name} = {cell!r} is not finite")
-            pair.append(v)
+                pair.append(check.number_text(name, cell))
+            except ValueError as err:
+                raise ValueError(f"{path}: {where}: {err}") from None
         values.append(pair)
         lines.append(reader.line_num)
     if len(values) < 4:

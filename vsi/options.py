@@ -16,6 +16,8 @@ MAX_STEPS = 10**15
 #: inputs are a mistake (a step of 1e-12 s, a speed of 1e-12 m/s), not a run to wait for; a
 #: larger ``max_steps`` can still be given.
 MAX_DEFAULT_STEPS = 10**10
+#: The longest run-in (m): a hundred kilometres of approach is a mistake, not a run.
+MAX_APPROACH = 1.0e5
 
 
 @dataclass(frozen=True)
@@ -82,6 +84,12 @@ class SolverOptions:
         crossed does not grow with the number of spans; ``integrated`` steps every span at
         every step. Both compute the same discrete solution (to round-off); the second is
         there for checks. No effect on a continuous guideway.
+    approach_length : float
+        A run-in (m, default 0: the first block starts at the start of the first span): the
+        vehicle or train starts with its first block that far before the first span, on the
+        rigid approach, so that it rides the track's profile (``Guideway.irregularity``)
+        before it reaches the bridge. At most ``MAX_APPROACH`` (100 km). A run with a run-in
+        or a profile goes through the train kernel (a vehicle as its one-block train).
     """
 
     elements_per_span: int = 16
@@ -97,6 +105,7 @@ class SolverOptions:
     newton_max_iter: int = 25
     stop_on_contact_loss: bool = False
     free_spans: str = "modal"
+    approach_length: float = 0.0
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -119,6 +128,8 @@ class SolverOptions:
         set_(self, "newton_max_iter",
              check.integer("newton_max_iter", self.newton_max_iter, low=1, high=1000))
         set_(self, "free_spans", check.choice("free_spans", self.free_spans, FREE_SPANS))
+        set_(self, "approach_length", check.real("approach_length", self.approach_length,
+                                                 low=0.0, high=MAX_APPROACH))
         if not isinstance(self.stop_on_contact_loss, bool):
             raise ValueError(f"stop_on_contact_loss = {self.stop_on_contact_loss!r}: "
                              "expected True or False")

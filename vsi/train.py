@@ -252,14 +252,7 @@ CSV_COLUMNS = ("position_m", "model", *VEHICLE_COLUMNS, *SUSPENSION_COLUMNS)
 
 
 def _csv_number(row: dict, column: str) -> float:
-    text = row[column]
-    try:
-        x = float(text)
-    except ValueError:
-        raise ValueError(f"{column} = {text!r}: expected a number") from None
-    if not math.isfinite(x):
-        raise ValueError(f"{column} = {text!r}: must be a finite number")
-    return x
+    return check.number_text(column, row[column])
 
 
 def _csv_block(cls, columns: dict, row: dict, default_model: str | None = None):

@@ -113,7 +113,9 @@ reference to every array of the tuple at every call (two atomic updates each).
  S_IMP,    # Carnot loss booked to the block (J)
  S_AZ,     # largest |zddot_k| so far (m/s^2)
  S_LOST,   # Y at which a wheel's vertical contact force first changed sign (m), NaN: never
- N_BS) = range(14)
+ S_R,      # r(S_k), the track profile under the block at the start of the step (m; 0: smooth)
+ S_RS,     # r'(S_k) there (1)
+ N_BS) = range(16)
 
 # train history columns th[r, TH_*]: the common ones (H_T .. H_ITER above, for the blocks
 # and the structure), then the train's own

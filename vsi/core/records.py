@@ -54,6 +54,11 @@ class RunOptions(NamedTuple):
     dt_axial: float             # the step the axial modes need (s)
     steps_per_element: float    # steps per element at a span's entry speed; 0: dt throughout
     load_scale: float           # the scale of the contact multipliers in Newton's test (N)
+    n_el: int                   # elements per span
+    Y0: float                   # Y at t = 0: minus the approach length (m; 0: on span 1)
+    profiled: bool              # the track has a profile (the table prof of the train kernel)
+    prof_s0: float              # the profile table's first cell's start (m)
+    prof_ds: float              # the profile table's cell width (m)
 
 
 class Crossing(NamedTuple):

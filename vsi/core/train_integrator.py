@@ -47,14 +47,16 @@ from .stepping import (after_attempt, damping_work, factor_step_matrix, first_st
                        grow_nan, min_deflection, span_step, status_after_step)
 from .layout import (DIVERGED, EXITED, FAIL_NEWTON, FAIL_NONE,
                      FAIL_NONFINITE, N_BS, N_TH, N_TI, N_TOT, N_X, RUNNING, S_AZ, S_G1,
-                     S_G2, S_IMP, S_L1, S_L2, S_LOST, S_VY1, S_VY2, S_VZ, S_Z, TH_DISS, TH_DISSS,
+                     S_G2, S_IMP, S_L1, S_L2, S_LOST, S_R, S_RS, S_VY1, S_VY2,
+                     S_VZ, S_Z, TH_DISS, TH_DISSS,
                      TH_IMPACT, TH_ITER, TH_JUMP, TH_KB, TH_KS, TH_KV, TH_NON, TH_NUMDISS, TH_P,
                      TH_T, TH_UB, TH_US, TH_VMID, TH_WDRV, TH_WEXT, TH_WIMP, TH_Y, TH_YDOT,
                      TIME_LIMIT, TI_EXIT_SPEED, TI_E_STRUCT, TI_FAIL_CAUSE, TI_FAIL_T, TI_MIN_U2,
                      TI_NROWS, TI_NSTEPS, TI_STATUS, TI_T, TI_Y, T_F1OFF, T_IY, T_MOFF, T_SM, T_TR,
                      WIN_NDOF, WIN_ON, X_DQ, X_KQ, X_MV, X_RHS)
+from .profile import profile_at
 from .records import TrainCrossing
-from .train_step import _multipliers, project_train, suspension, train_newton
+from .train_step import R_1, R_S1, _multipliers, project_train, suspension, train_newton
 from .window import MARGIN, MAX_DOFS, build_window, new_table, window_covers
 
 # ledger accumulators, entries of the vector ``led``; L_KBF, L_UBF: the kinetic and strain
@@ -67,12 +69,14 @@ from .window import MARGIN, MAX_DOFS, build_window, new_table, window_covers
 
 @jit
 def integrate_train(span_start, span_end, h, el_dofs, n_el, span_dofs, table, H_el, H_mid,
-                    e_mid, R_acc, acc_rng, M_band, K_band, a0, a1, mid, bp, run, capacity):
+                    e_mid, R_acc, acc_rng, M_band, K_band, a0, a1, mid, bp, prof, run, capacity):
     """Run one crossing of the train ``bp`` (:data:`vsi.core.records.BLOCK`, the first block
     first): a :class:`vsi.core.records.TrainCrossing`. ``span_dofs``: the spans' DOF blocks
     (all ``[0, n_dofs)``: the whole structure stepped); ``H_mid``, ``e_mid``, ``R_acc``,
     ``acc_rng``: the midspans' rows (:func:`_deck`, :func:`_advance_structure`); ``mid``: the
-    first axial DOF (``-1``: none, as on every chain)."""
+    first axial DOF (``-1``: none, as on every chain); ``prof``: the track profile's table
+    (:mod:`vsi.core.profile`; read where ``run.profiled``). The train starts with its first
+    block at ``Y = run.Y0`` (``< 0``: on the approach)."""
     n_spans, n, n_blk = span_start.shape[0], M_band.shape[1], bp.shape[0]
     v0, dt_nom, t_max, prescribed = run.v0, run.dt, run.t_max, run.prescribed
     damped = a0 > 0.0 or a1 > 0.0
@@ -84,11 +88,12 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, span_dofs, table, H_
     (A_band, LF, dt_fact, LM, X, Z, Sw, wel, wg, rng_fail, act, Jm, piv, du, W, Gm, share,
      lam_save, chg, led, E, acc, rng, tot, blk, q, vq) = _workspace(M_band, bp, n_el, geo)
     # M_b qdot and K q, kept for the next step; the first block at the start of the first span
-    Mv, Kq, Y, vY, t = X[X_MV], X[X_KQ], 0.0, v0, 0.0
-    bs, Vb, eb, Fb, st, target, sprung = _blocks_at_entry(bp, v0, geo, rng, tot, blk)
+    Mv, Kq, Y, vY, t = X[X_MV], X[X_KQ], run.Y0, v0, 0.0
+    bs, Vb, eb, Fb, st, target, sprung = _blocks_at_entry(bp, v0, geo, rng, tot, blk, prof, run)
+    ride = run.profiled
     lo, hi, el_lo, el_hi = blk[0], blk[1], blk[2], blk[3]  # the stepped block (_block)
     _row(th, sh, 0, t, Y, vY, 0.0, 0.0, np.nan, np.nan, 0, 1, t, Y, False, q, el_dofs, H_mid,
-         e_mid, acc, span_peak, bp, st, E, led, rng, tot, sprung)
+         e_mid, acc, span_peak, bp, st, E, led, rng, tot, sprung, ride)
     nrow, steps, min_u2, status, cause, fail_t = 1, 0, 0.0, RUNNING, FAIL_NONE, np.nan
     dt_win = dt_fail = 0.0  # the window's step size (0: none yet); that of one too large
 
@@ -120,7 +125,7 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, span_dofs, table, H_
                                                           last, axial, Sw, wel, wg, X[X_RHS])
                     wel[-1, WIN_ON] = 1 if last >= 0 and wel[-1, WIN_NDOF] > 0 else 0
                 conv, it, dY, P = train_newton(dt, Y, vY, q, LF[fi], lo, mid, hi, bp, bs, Vb,
-                                               eb, Fb, st, span_start, h, n_el, table, el_dofs,
+                                               eb, Fb, st, span_start, h, prof, table, el_dofs,
                                                X, Z, Sw, wel, act, Jm, piv, du, rng, tot, run)
                 ok, retry, dt, halvings, landing, dt_prev, Y_prev, cause = after_attempt(
                     conv, np.isfinite(dY), Y + dY, target, dt, halvings, landing, dt_prev,
@@ -135,7 +140,7 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, span_dofs, table, H_
 
             # accept the step: the blocks, the structure, then the history
             n_on = _accept(dt, dY, P, Y, q, vq, X, bp, bs, n_spans, Vb, eb, Fb, st, bh, nrow,
-                           led, prescribed, rng, tot, sprung)
+                           led, prescribed, rng, tot, sprung, ride)
             if damped:
                 led[L_DISS] += damping_work(M_band, K_band, X[X_DQ], a0, a1, dt, lo, hi)
             _advance_structure(X, q, vq, acc, R_acc, acc_rng, dt, lo, hi)
@@ -149,7 +154,7 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, span_dofs, table, H_
                                                       mats, run)
             # the spans left behind enter with their energies as they were left
             KB, UB = 0.5 * kb2 + led[L_KBF], 0.5 * ub2 + led[L_UBF]
-            _energies(bp, st, vY, E, rng, tot, sprung)
+            _energies(bp, st, vY, E, rng, tot, sprung, ride)
             _record(th, nrow, t, Y, vY, E, KB, UB, led, P if prescribed else np.nan, vmid, it,
                     n_on)
             _deck(q, el_dofs, H_mid, e_mid, sh, nrow, acc, n_spans, t, Y, t_mid, Y_mid,
@@ -173,7 +178,7 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, span_dofs, table, H_
             lo, hi, el_lo, el_hi = blk[0], blk[1], blk[2], blk[3]
             _row(th, sh, nrow, t, Y, vY, KB, UB, np.nan, np.nan, 0, rng[1] - rng[0], t, Y,
                  False, q, el_dofs, H_mid, e_mid, acc, span_peak, bp, st, E, led, rng, tot,
-                 sprung)
+                 sprung, ride)
             nrow += 1
             status = EXITED if bs[n_blk - 1] >= n_spans else status
 
@@ -261,18 +266,22 @@ def _workspace(M_band, bp, n_el, geo):
 
 
 @jit
-def _blocks_at_entry(bp, v0, geo, rng, tot, blk):
+def _blocks_at_entry(bp, v0, geo, rng, tot, blk, prof, run):
     """The blocks' spans ``bs``, shape functions ``Vb``, elements ``eb``, fields ``Fb`` and
     state ``st`` (rows ``S_*``) at entry, with the blocks on the guideway ``rng``, the
     totals ``tot`` (:func:`_totals`) and the stepped block ``blk`` (:func:`_block`): every
-    block at rest on rigid ground (the first at the start of the first span, the beam at
-    rest there too: u = 0), moving with ``Ydot = v0``; every suspension in static
-    equilibrium (z = y2, the spring compressed by Fs / k); the multipliers at the static
-    load. Returns them, the first change of kinematics and whether any block is sprung."""
+    block at rest on rigid ground (the first at ``Y0 = run.Y0``: at the start of the first
+    span, where the beam is at rest too, u = 0, or on the approach), moving with ``Ydot =
+    v0`` and, on a profile (``prof``, ``run.profiled``), riding it: ``y2 = r(S_k)``, ``ydot2 =
+    r'(S_k) v0``; every suspension in static equilibrium (z = y2, the spring compressed by Fs
+    / k); the multipliers at the static load. Returns them, the first change of kinematics
+    and whether any block is sprung."""
     span_start, span_end, h, n_el, table, el_dofs, span_dofs = geo
     n_blk = bp.shape[0]
     bs = np.full(n_blk, -1, dtype=np.int64)
-    bs[0] = 0
+    Y0 = run.Y0
+    if Y0 >= 0.0:
+        bs[0] = 0
     Vb = np.zeros((n_blk, 2, 6, 10))
     eb = np.full((n_blk, 2), -1, dtype=np.int64)
     Fb = np.zeros((n_blk, 5, 6))
@@ -285,7 +294,13 @@ def _blocks_at_entry(bp, v0, geo, rng, tot, blk):
         st[k, S_L1] = -bp[k].F1
         st[k, S_L2] = -(bp[k].F2 + bp[k].F_s)
         st[k, S_LOST] = np.nan
-    locate_block(0.0, 0, 0, bp, bs, Vb, eb, span_start, h, n_el, table)
+        if run.profiled and has_inertia(bp, k):
+            r, rs = profile_at(Y0 - bp[k].pos, prof, run.prof_s0, run.prof_ds)
+            st[k, S_G2] = st[k, S_Z] = st[k, S_R] = r
+            st[k, S_RS] = rs
+            st[k, S_VY2] = rs * v0
+    if bs[0] == 0:
+        locate_block(Y0, 0, 0, bp, bs, Vb, eb, span_start, h, n_el, table)
     _totals(bp, bs, span_start.shape[0], rng, tot)
     _block(bs, geo, blk)
     return bs, Vb, eb, Fb, st, next_event(bp, bs, span_start, span_end), _any_sprung(bp)
@@ -374,7 +389,7 @@ def _consistent_velocities(vY, q, vq, X, bp, bs, Vb, eb, Fb, st, rng, LM, W, Gm,
     el_dofs = geo[5]
     M_band, K_band, mid, p_tail = mats
     lo, hi = blk[B_LO], blk[B_HI]
-    _rigid_ground_velocities(st, vY, rng)
+    _rigid_ground_velocities(st, vY, rng, run.profiled)
     vY, loss, drive = project_train(vY, vq, bp, bs, geo[0].shape[0], Vb, eb, Fb, st, el_dofs,
                                     M_band, LM, lo, hi, run.prescribed, run.v0, W, Gm, share)
     led[L_NUMDISS] += loss
@@ -398,22 +413,41 @@ def _finish_info(info, status, nrow, t, Y, min_u2, fail_t, cause, steps):
 
 @jit
 def _accept(dt, dY, P, Y, q, vq, X, bp, bs, n_spans, Vb, eb, Fb, st, bh, r, led, prescribed,
-            rng, tot, sprung):
+            rng, tot, sprung, ride):
     """Accept a converged step (``X[X_DQ] = dq``) for the blocks: their new positions and
     velocities, the suspensions' update, the work of the applied forces and torques, the
     dashpots' dissipation, the contact forces of row ``r`` of ``bh`` (NaN already off the
     guideway) and losses of contact. The blocks on rigid ground (outside ``rng``) enter the
     work through ``tot`` and are visited only where the train has suspensions (``sprung``):
-    their ``ydot1`` is ``Ydot``, kept by the caller. The structure itself is updated by the
-    caller. Returns the number of blocks on the guideway during the step."""
+    their ``ydot1`` is ``Ydot``, kept by the caller; on a track with a profile (``ride``)
+    every block with inertia rides it, on the guideway and off it (``y2`` with ``r(S_k)``). The
+    structure itself is updated by the caller. Returns the number of blocks on the guideway
+    during the step."""
     n_blk = bp.shape[0]
     k_lo, k_hi = rng[0], rng[1]
     dW = (tot[T_TR] + tot[T_F1OFF]) * dY
-    for k in range(0 if sprung else k_lo, n_blk if sprung else k_hi):
+    every = sprung or ride
+    c_v = 2.0 / dt
+    for k in range(0 if every else k_lo, n_blk if every else k_hi):
         on = k_lo <= k < k_hi
-        if not (on or bp[k].k_s > 0.0):
+        rides = ride and has_inertia(bp, k)
+        if rides and not on and bp[k].k_s == 0.0:
+            # an unsprung block on rigid ground: y2 = r(S_k) (most of a long train on a short
+            # guideway: the short way)
+            r1 = Fb[k, 4, R_1]
+            dy2 = r1 - st[k, S_G2]
+            dW += bp[k].F2 * dy2
+            st[k, S_VY2] = c_v * dy2 - st[k, S_VY2]
+            st[k, S_G2] = st[k, S_R] = r1
+            st[k, S_RS] = Fb[k, 4, R_S1]
+            continue
+        if not (on or rides or bp[k].k_s > 0.0):
             continue
         g1n, g2n = position(Fb, k, 1, bp, bs, n_spans)
+        if rides:
+            g2n += Fb[k, 4, R_1]  # the profile at the end of the step (train_step._ride)
+            st[k, S_R] = Fb[k, 4, R_1]
+            st[k, S_RS] = Fb[k, 4, R_S1]
         dy1 = dY + g1n - st[k, S_G1]
         dy2 = g2n - st[k, S_G2]
         if bp[k].k_s > 0.0:
@@ -427,6 +461,10 @@ def _accept(dt, dY, P, Y, q, vq, X, bp, bs, n_spans, Vb, eb, Fb, st, bh, r, led,
             st[k, S_Z] += dz
             st[k, S_VZ] = vz
         if not on:
+            if rides:  # on rigid ground, y2 = r(S_k): its work and velocity
+                dW += bp[k].F2 * dy2
+                st[k, S_VY2] = 2.0 * dy2 / dt - st[k, S_VY2]
+                st[k, S_G2] = g2n
             continue
         dW += bp[k].F1 * dy1 + bp[k].F2 * dy2
         st[k, S_VY1] = 2.0 * dy1 / dt - st[k, S_VY1]
@@ -493,7 +531,7 @@ def _change(vY, Y, dt_nom, dt_win, q, vq, X, bp, bs, rng, tot, Vb, eb, Fb, st, c
     if chg[n_blk - 1] and bs[n_blk - 1] == n_spans - 1:
         info[TI_EXIT_SPEED] = vY  # the last block reaches the end, before departing
 
-    _rigid_ground_velocities(st, vY, rng)
+    _rigid_ground_velocities(st, vY, rng, run.profiled)
     q2 = q.reshape((1, q.shape[0]))
     for k in range(n_blk):
         if chg[k]:
@@ -522,6 +560,8 @@ def _change(vY, Y, dt_nom, dt_win, q, vq, X, bp, bs, rng, tot, Vb, eb, Fb, st, c
         s = min(max(bs[k] - 1, 0), n_spans - 1)  # the span whose support the block passed
         span_impact[s] += part
         g1n, g2n = position(Fb, k, 0, bp, bs, n_spans)
+        if run.profiled and has_inertia(bp, k):
+            g2n += st[k, S_R]  # the profile is continuous: it cancels in the jump
         jump += bp[k].F1 * (g1n - st[k, S_G1]) + bp[k].F2 * (g2n - st[k, S_G2])
         st[k, S_G1] = g1n
         st[k, S_G2] = g2n
@@ -552,25 +592,29 @@ def _change(vY, Y, dt_nom, dt_win, q, vq, X, bp, bs, rng, tot, Vb, eb, Fb, st, c
 
 @jit
 def _row(th, sh, r, t, Y, vY, KB, UB, P, vmid, it, n_on, t_mid, Y_mid, has_acc, q, el_dofs,
-         H_mid, e_mid, acc, span_peak, bp, st, E, led, rng, tot, sprung):
+         H_mid, e_mid, acc, span_peak, bp, st, E, led, rng, tot, sprung, ride):
     """Row ``r`` of the histories: the blocks' energies (:func:`_energies`), the run's
     history (:func:`_record`) and the deck's (:func:`_deck`)."""
-    _energies(bp, st, vY, E, rng, tot, sprung)
+    _energies(bp, st, vY, E, rng, tot, sprung, ride)
     _record(th, r, t, Y, vY, E, KB, UB, led, P, vmid, it, n_on)
     _deck(q, el_dofs, H_mid, e_mid, sh, r, acc, acc.shape[0], t, Y, t_mid, Y_mid, span_peak,
           has_acc)
 
 
 @jit
-def _energies(bp, st, vY, E, rng, tot, sprung):
+def _energies(bp, st, vY, E, rng, tot, sprung, ride):
     """``E = (KV, KS, US)``: the blocks' kinetic energy (their translation and the wheels'
     rotation), the sprung masses' and the suspension springs' energy (the blocks on rigid
-    ground, outside ``rng``, move with ``Ydot``)."""
+    ground, outside ``rng``, move with ``Ydot``, and on a profile, ``ride``, vertically with
+    ``ydot2``)."""
     KV = 0.5 * (tot[T_IY] + tot[T_MOFF]) * vY**2
     KS = 0.5 * tot[T_SM] * vY**2
     US = 0.0
     for k in range(rng[0], rng[1]):
         KV += 0.5 * bp[k].M * (st[k, S_VY1] ** 2 + st[k, S_VY2] ** 2)
+    for k in range(bp.shape[0] if ride else 0):
+        if not rng[0] <= k < rng[1]:
+            KV += 0.5 * bp[k].M * st[k, S_VY2] ** 2
     for k in range(bp.shape[0] if sprung else 0):
         if bp[k].k_s > 0.0:
             KS += 0.5 * bp[k].m_s * st[k, S_VZ] ** 2
@@ -636,13 +680,15 @@ def _deck(q, el_dofs, H_mid, e_mid, sh, r, acc, n_spans, t, Y, t_mid, Y_mid, spa
 
 
 @jit
-def _rigid_ground_velocities(st, vY, rng):
+def _rigid_ground_velocities(st, vY, rng, ride):
     """The velocities ``ydot = (Ydot, 0)`` of the blocks on rigid ground (outside ``rng``),
-    which the steps leave to ``Ydot`` (:func:`_accept`), for a projection."""
+    which the steps leave to ``Ydot`` (:func:`_accept`), for a projection; on a profile
+    (``ride``) their ``ydot2``, which the steps keep, is left as it is."""
     for k in range(st.shape[0]):
         if not rng[0] <= k < rng[1]:
             st[k, S_VY1] = vY
-            st[k, S_VY2] = 0.0
+            if not ride:
+                st[k, S_VY2] = 0.0
 
 
 @jit

@@ -40,7 +40,8 @@ from .blocks import (block_fields, contact_functions, contact_rows, end_fields_d
                      has_inertia, locate_block, scatter, scatter_step, slopes)
 from .dense import lu_factor, lu_solve
 from .window import G_HI, G_LO
-from .layout import (S_G1, S_G1Y, S_G2, S_G2Y, S_L1, S_L2, S_VY1, S_VY2, S_VZ, S_Z, T_F1OFF, T_IY,
+from .layout import (S_G1, S_G1Y, S_G2, S_G2Y, S_L1, S_L2, S_R, S_RS, S_VY1, S_VY2,
+                     S_VZ, S_Z, T_F1OFF, T_IY,
                      T_MOFF, T_SM, T_TR, WIN_FIRST, WIN_LAST, WIN_ON, X_DQ, X_KQ, X_MV,
                      X_Q1, X_QBAR, X_RHS)
 
@@ -68,7 +69,7 @@ def suspension(bp, st, k, dt):
 
 
 @jit
-def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_start, h, n_el,
+def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_start, h, prof,
                  table, el_dofs, X, Z, Sw, wel, act, Jm, piv, du, rng, tot, run):
     """Newton iterations of one step from ``(Y, vY, q)`` and the blocks' state ``st``.
 
@@ -94,8 +95,15 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
     derivatives. Returns ``(converged, corrections, dY, P)``;
     ``P`` is the drive force the prescribed motion needs (the ``Y`` row's residual; 0 under
     free motion).
+
+    On a track with a profile (``run.profiled``; ``prof`` its table, :mod:`vsi.core.profile`)
+    every block with inertia rides it: ``y2_k`` gains ``r(S_k)``, ``G_kY`` its secant over the
+    step, on the guideway and off it (:func:`_ride`; on return ``Fb[k, 4]`` holds ``r`` and
+    ``r'`` at the end of the step). Off it, ``lam2_k`` is an explicit function of ``dY`` (as a
+    ``magnet_c``'s ``lam1``): it enters the ``Y`` row alone, with its stiffness.
     """
-    prescribed = run.prescribed
+    prescribed, ride, n_el = run.prescribed, run.profiled, run.n_el
+    p_s0, p_inv = run.prof_s0, 1.0 / run.prof_ds  # the profile's table (s0: a suspension's)
     tol, max_it = run.newton_tol, run.newton_max_iter
     Y_scale, L_scale, q_scale = run.Y_scale, run.load_scale, run.q_scale
     k2 = 2.0 / dt**2
@@ -109,11 +117,17 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
     o = 0 if prescribed else 1
     m, nu = _unknowns(bp, k_lo, k_hi, o, act)
     dY = run.v0 * dt if prescribed else vY * dt
+    dY_prev = dY
     conv = False
     it = 0
     P = 0.0
     while True:
         Y1 = Y + dY
+        RY_off = kY_off = 0.0
+        if ride:  # the profile under every block with inertia (_ride)
+            RY_off, kY_off = _ride(it, Y, dY, dY_prev, dY_small, dt, bp, st, Fb, prof, p_s0,
+                                   p_inv, k_lo, k_hi)
+            dY_prev = dY
         # the structure's increment under the current multipliers
         for i in range(lo, hi):
             X[X_RHS, i] = c_v * X[X_MV, i] - X[X_KQ, i]
@@ -147,10 +161,15 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
                 s1a, s2a = slopes(Fb, k, 2, bp)
                 s1b, s2b = slopes(Fb, k, 3, bp)
                 G1Y, G2Y = 0.5 * (s1a + s1b), 0.5 * (s2a + s2b)
+            if ride and has_inertia(bp, k):  # the profile's secant (_ride)
+                G2Y += ((Fb[k, 4, R_1] - Fb[k, 4, R_0]) / dY if abs(dY) >= dY_small
+                        else 0.5 * (st[k, S_RS] + Fb[k, 4, R_S1]))
             st[k, S_G1Y] = G1Y
             st[k, S_G2Y] = G2Y
             if has_inertia(bp, k):
                 g1, g2 = contact_functions(Fb, k, 1, bp)
+                if ride:
+                    g2 += Fb[k, 4, R_1]
                 kM = k2 * bp[k].M
                 sK, s0, _, _ = suspension(bp, st, k, dt)
                 # the multipliers the block's position asks for (its midpoint equations)
@@ -168,6 +187,8 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
                 a += 1
             l1, l2 = _multipliers(bp, st, k)
             RY += G1Y * l1 + G2Y * l2
+        RY += RY_off
+        kY += kY_off
         if prescribed:
             P = RY
         else:
@@ -179,7 +200,7 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
             break
         if it == 0:
             _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, hi, Z,
-                      Sw, wel, Jm)
+                      Sw, wel, Jm, ride)
             if not lu_factor(Jm, nu, piv):
                 conv = False
                 break
@@ -197,9 +218,90 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
         conv = abs(dYc) <= tol * Y_scale and big_l <= 1.0
     # one exit, where every array dies: the step is a leaf (all its helpers inlined), so
     # its reference counts are pruned (vsi.core._jit)
-    hold(q, LA, bp, bs, Vb, eb, Fb, st, span_start, h, table, el_dofs, X, Z, Sw, wel, act, Jm,
-         piv, du, rng, tot, run)
+    hold(q, LA, bp, bs, Vb, eb, Fb, st, span_start, h, prof, table, el_dofs, X, Z, Sw, wel, act,
+         Jm, piv, du, rng, tot, run)
     return conv, it, dY, P
+
+
+# the profile's numbers of block k over a step, in its scratch row Fb[k, 4] (free while Newton
+# runs: the projections alone use it): the suspension-eliminated stiffness K and offset B of
+# lam2 = K r1 - B (off the guideway; K = 0: a massless block, which does not ride), r at the
+# start, r, r' and r'' at the end (Newton's iterate)
+R_K, R_B, R_0, R_1, R_S1, R_SS1 = range(6)
+#: Newton's later iterates move the blocks' contact points by far less than a cell of the
+#: profile: where the iterate moved by at most this fraction of a cell, the profile at the
+#: blocks is carried over by its Taylor series to the curvature (its error, the third
+#: derivative times dY^3 / 6, is below 1e-16 m for any profile the tables hold: their cells
+#: are a 32nd of the shortest wave).
+TAYLOR = 1e-5
+
+
+@jit
+def _ride(it, Y, dY, dY_prev, dY_small, dt, bp, st, Fb, prof, s0, inv_ds, k_lo, k_hi):
+    """Every block with inertia on a track with a profile (``prof``, cells of ``1 / inv_ds``
+    from ``s0``, :mod:`vsi.core.profile`), at the step's iterate ``dY`` (the one before:
+    ``dY_prev``): ``r`` and its first two derivatives at the end of the step into ``Fb[k, 4,
+    R_1]``, ``R_S1``, ``R_SS1`` (the row's layout ``R_*``; its constants set at the first
+    iterate, ``it = 0``), from the table, or from the last iterate's by their Taylor series
+    where the iterate moved by less than ``TAYLOR`` cells. Returns ``(RY, kY)``: the ``Y``
+    row's residual and stiffness from the blocks on the rigid approach or departure, where
+    ``y2_k = r(S_k)`` and ``lam2_k = (2 M / dt^2 + s_K)(r1 - r0) - 2 M / dt ydot2 - F2 - s_0``
+    (the suspension eliminated as on the guideway, :func:`suspension`) is a function of ``dY``
+    alone: ``G2Y lam2`` and ``(2 M / dt^2 + s_K) G2Y dr/dS``, ``G2Y`` the secant of ``r`` over
+    the step (its midpoint derivative where the step hardly moves). Their ``lam2`` and
+    ``G2Y`` are not kept in ``st`` (no force is recorded off the guideway): the multipliers a
+    block brings onto the guideway, Newton's first guess there, are those of a smooth track,
+    so that a profile of zero elevation gives a smooth track's numbers bit for bit.
+
+    Most of a long train is off a short guideway, and this loop is most of what a profile
+    adds to its step: hence the Taylor series (a table look-up costs 6 to 7 ns a block), the
+    products with ``1 / ds`` and ``1 / dY`` rather than divisions (a few ulps, where the
+    energy identity needs ``G2Y dY = r1 - r0`` to round-off) and the cell by truncation (the
+    floor wherever the cell is not clamped to the first). A leaf with one exit.
+    """
+    d = dY - dY_prev
+    taylor = it > 0 and abs(d) * inv_ds <= TAYLOR
+    Y1, last, k2 = Y + dY, prof.shape[0] - 1, 2.0 / dt**2
+    secant = abs(dY) >= dY_small
+    inv_dY = 1.0 / dY if secant else 0.0
+    RY = kY = 0.0
+    for k in range(bp.shape[0]):  # one pass: its branches go the same way for every block
+        if it == 0:  # the step's constants
+            M, kk = bp[k].M, bp[k].k_s
+            K = B = 0.0
+            if M > 0.0 or kk > 0.0:
+                sK = s_0 = 0.0
+                if kk > 0.0:
+                    sK, s_0, _, _ = suspension(bp, st, k, dt)
+                kM = k2 * M
+                K = kM + sK
+                B = K * st[k, S_G2] + kM * dt * st[k, S_VY2] + bp[k].F2 + s_0
+            Fb[k, 4, R_K] = K
+            Fb[k, 4, R_B] = B
+            Fb[k, 4, R_0] = st[k, S_R]
+        K = Fb[k, 4, R_K]
+        if K == 0.0:
+            continue
+        if taylor:
+            rs, rss = Fb[k, 4, R_S1], Fb[k, 4, R_SS1]
+            r1 = Fb[k, 4, R_1] + d * (rs + 0.5 * d * rss)
+            rs1 = rs + d * rss
+        else:
+            x = (Y1 - bp[k].pos - s0) * inv_ds
+            i = min(max(int(x), 0), last)
+            x -= i
+            c1, c2, c3 = prof[i, 1], prof[i, 2], prof[i, 3]
+            r1 = prof[i, 0] + x * (c1 + x * (c2 + x * c3))
+            rs1 = (c1 + x * (2.0 * c2 + 3.0 * x * c3)) * inv_ds
+            Fb[k, 4, R_SS1] = (2.0 * c2 + 6.0 * x * c3) * inv_ds * inv_ds
+        Fb[k, 4, R_1] = r1
+        Fb[k, 4, R_S1] = rs1
+        if not k_lo <= k < k_hi:
+            G2Y = (r1 - Fb[k, 4, R_0]) * inv_dY if secant else 0.5 * (st[k, S_RS] + rs1)
+            RY += G2Y * (K * r1 - Fb[k, 4, R_B])
+            kY += K * G2Y * rs1
+    hold(bp, st, Fb, prof)
+    return RY, kY
 
 
 @jit
@@ -271,7 +373,7 @@ def _multipliers(bp, st, k):
 
 @jit
 def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, hi, Z, Sw, wel,
-              Jm):
+              Jm, ride):
     """The chord Jacobian of :func:`train_newton` in ``Jm[:nu, :nu]``.
 
     Rows and columns: the ``Y`` row (free motion; ``kY`` its stiffness), then the unknown
@@ -279,7 +381,8 @@ def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, h
     multipliers times the change of the shape functions with ``Y``) are left out: they are
     ``O(lam dt^2 / (M h))`` against the inertia and only slow the convergence a little.
     The compliance columns ``A^{-1} cbar_j`` come from the window ``S`` where it serves the
-    step (:mod:`vsi.core.window`; in the window's indices), else from banded solves.
+    step (:mod:`vsi.core.window`; in the window's indices), else from banded solves. On a
+    track with a profile (``ride``) a block's slope gains the profile's.
     """
     k2 = 2.0 / dt**2
     nu = o
@@ -352,6 +455,8 @@ def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, h
         kM = k2 * bp[k].M
         sK, _, _, _ = suspension(bp, st, k, dt)
         J1Y, J2Y = slopes(Fb, k, 1, bp)
+        if ride:  # the profile's slope at the first iterate (_ride)
+            J2Y += Fb[k, 4, R_S1]
         if o == 1:
             Jm[0, c2] = st[k, S_G2Y]
             Jm[c2, 0] = (kM + sK) * J2Y
@@ -418,6 +523,7 @@ def project_train(vY, vq, bp, bs, n_spans, Vb, eb, Fb, st, el_dofs, M_band, LM, 
         if not (bp[k].M > 0.0 and 0 <= bs[k] < n_spans):
             continue
         J1Y, J2Y = slopes(Fb, k, 0, bp)
+        J2Y += st[k, S_RS]  # the profile's slope (0 on a smooth track)
         sq = np.sqrt(bp[k].M)
         a_vec[rr] = sq * J1Y
         a_vec[rr + 1] = sq * J2Y
@@ -495,10 +601,13 @@ def _woodbury_columns(vY, bp, bs, n_spans, Vb, eb, Fb, st, el_dofs, lo, hi, W):
         if not M > 0.0:
             continue
         if not 0 <= bs[k] < n_spans:
-            AY += M
-            bY += M * st[k, S_VY1]
+            # rigid ground: y1 = Y - p_k, and y2 = r(S_k) on a profile (r' = 0 if smooth)
+            rs = st[k, S_RS]
+            AY += M * (1.0 + rs * rs)
+            bY += M * (st[k, S_VY1] + rs * st[k, S_VY2])
             continue
         J1Y, J2Y = slopes(Fb, k, 0, bp)
+        J2Y += st[k, S_RS]
         AY += M * (J1Y * J1Y + J2Y * J2Y)
         bY += M * (J1Y * st[k, S_VY1] + J2Y * st[k, S_VY2])
         sq = np.sqrt(M)
@@ -515,7 +624,8 @@ def _woodbury_columns(vY, bp, bs, n_spans, Vb, eb, Fb, st, el_dofs, lo, hi, W):
 def _projected_blocks(vY, vYn, vq, bp, bs, n_spans, Vb, eb, Fb, st, el_dofs, share, carnot,
                       dK):
     """The blocks' velocities after the projection (``Ydot+ = vYn``, ``qdot+ = vq``): on the
-    guideway those the kinematics give, on rigid ground ``(Ydot+, 0)``. Adds each block's
+    guideway those the kinematics give, on rigid ground ``(Ydot+, r' Ydot+)`` (``r' = 0`` on a
+    smooth track). Adds each block's
     loss to ``carnot`` and its change of kinetic energy to ``dK`` (J), in block order, and
     writes its own part of the loss to ``share[k]`` (:func:`project_train`). Returns
     ``(carnot, dK)``."""
@@ -527,9 +637,9 @@ def _projected_blocks(vY, vYn, vq, bp, bs, n_spans, Vb, eb, Fb, st, el_dofs, sha
             block_fields(k, 0, Vb, eb, el_dofs, _row(vq), 0, Fb, 4)
             g1, g2 = contact_functions(Fb, k, 4, bp)
             v1n = J1Y * vYn + g1
-            v2n = J2Y * vYn + g2
+            v2n = (J2Y + st[k, S_RS]) * vYn + g2
         else:
-            v1n, v2n = vYn, 0.0
+            v1n, v2n = vYn, st[k, S_RS] * vYn
         st[k, S_VY1] = v1n
         st[k, S_VY2] = v2n
         own = 0.5 * M * ((v1n - v1o) ** 2 + (v2n - v2o) ** 2)

@@ -226,12 +226,16 @@ def train_history(th: np.ndarray, sh: np.ndarray, E0: float, n_spans: int) -> di
     return cols
 
 
-def force_table(th: np.ndarray, bh: np.ndarray, n_blocks: int) -> dict:
+def force_table(th: np.ndarray, bh: np.ndarray, n_blocks: int, positions=None,
+                profile=None) -> dict:
     """Every block's contact forces in long format (``t``, ``block`` from 1,
     ``contact_force_x``, ``contact_force_y``, N): node values, rows where the block is on the
-    guideway."""
+    guideway; and ``profile_elevation`` (m), the track's profile under the block's contact
+    point ``Y - p_k`` (``positions``), as the kernel saw it (``profile``: its table
+    ``(s0, ds, coef)``, :mod:`vsi.core.profile`; 0 on a smooth track)."""
     t = th[:, core.TH_T]
-    parts = {"t": [], "block": [], "contact_force_x": [], "contact_force_y": []}
+    parts = {"t": [], "block": [], "contact_force_x": [], "contact_force_y": [],
+             "profile_elevation": []}
     for k in range(n_blocks):
         fx, fy = node_values(bh[:, k]), node_values(bh[:, n_blocks + k])
         on = np.isfinite(fy)
@@ -239,6 +243,13 @@ def force_table(th: np.ndarray, bh: np.ndarray, n_blocks: int) -> dict:
         parts["block"].append(np.full(int(on.sum()), k + 1, dtype=np.int64))
         parts["contact_force_x"].append(fx[on])
         parts["contact_force_y"].append(fy[on])
+        if profile is None:
+            parts["profile_elevation"].append(np.zeros(int(on.sum())))
+        else:
+            from ..irregularity import table_elevation
+
+            S = th[on, core.TH_Y] - positions[k]
+            parts["profile_elevation"].append(table_elevation(S, *profile))
     return {key: np.concatenate(v) if v else np.zeros(0) for key, v in parts.items()}
 
 

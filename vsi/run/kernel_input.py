@@ -40,10 +40,14 @@ def block_table(train: Train, second_order: bool = False) -> np.ndarray:
 
 def run_options(*, v0, dt, t_max, max_steps, newton_tol, newton_max_iter,
                 stop_on_contact_loss, prescribed, q_scale, Y_scale, dt_axial,
-                steps_per_element, load_scale=0.0) -> RunOptions:
+                steps_per_element, load_scale=0.0, n_el=0, Y0=0.0, profile=None) -> RunOptions:
     """:class:`vsi.core.records.RunOptions` with every field cast to its type, so that every
-    run compiles to (and loads) the same kernel."""
+    run compiles to (and loads) the same kernel. ``profile``: ``(s0, ds, coef)`` of the
+    track profile's table (:mod:`vsi.core.profile`; the kernel takes ``coef`` itself), None
+    on a smooth track."""
+    s0, ds = (0.0, 1.0) if profile is None else (profile[0], profile[1])
     return RunOptions(float(v0), float(dt), float(t_max), int(max_steps), float(newton_tol),
                       int(newton_max_iter), bool(stop_on_contact_loss), bool(prescribed),
                       float(q_scale), float(Y_scale), float(dt_axial),
-                      float(steps_per_element), float(load_scale))
+                      float(steps_per_element), float(load_scale), int(n_el), float(Y0),
+                      profile is not None, float(s0), float(ds))

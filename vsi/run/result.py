@@ -63,6 +63,9 @@ UNITS = {
     "speed_at_span_end": "m/s", "cumulative_velocity_drop_pct": "%",
     "energy_to_structure_cumulative": "J", "max_deflection_in_span": "m",
     "wall_time_s": "s",
+    # the track
+    "irregularity": "", "irregularity_seed": "1", "approach_length": "m",
+    "profile_elevation": "m",
     # trains and the deck's response at midspan
     "n_blocks": "1", "blocks_on_guideway": "1", "kinetic_sprung": "J", "spring_energy": "J",
     "dissipated_suspension": "J", "max_deflection_midspan": "m",
@@ -144,8 +147,10 @@ class SimulationResult:
     @property
     def block_forces(self) -> pd.DataFrame | None:
         """A train's contact forces in long format: ``t``, ``block``, ``contact_force_x``,
-        ``contact_force_y`` (N, on the guideway), one row per block and history row while
-        the block is on a span (``None`` for a single ``Vehicle``)."""
+        ``contact_force_y`` (N, on the guideway) and ``profile_elevation`` (m, the track's
+        profile under the block; 0 on a smooth track), one row per block and history row
+        while the block is on a span (``None`` for a single ``Vehicle``, unless it ran as its
+        one-block train: on a track profile or with a run-in)."""
         if callable(self._block_forces):
             self._block_forces = self._block_forces()
         if isinstance(self._block_forces, dict):

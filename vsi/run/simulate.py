@@ -11,6 +11,7 @@ No physics here beyond the choice of defaults and the book-keeping of the energy
 from __future__ import annotations
 
 import functools
+import json
 
 import numpy as np
 
@@ -97,18 +98,26 @@ def simulate(guideway: Guideway, vehicle: Vehicle, entry_speed: float,
     v0 = check.real("entry_speed", entry_speed, low=0.0, low_open=True, high=SPEED_OF_LIGHT,
                     high_open=True)
     motion = check.choice("motion", motion, MOTIONS)
-    if isinstance(vehicle, Train):
-        opts = SolverOptions.from_kwargs(**options)
-        n_el = opts.elements_per_span
-        f1, f_ax = _lowest(guideway, n_el)
-        return simulate_train(guideway, vehicle, v0, motion, opts, _mesh(guideway, n_el),
-                              _contact_table(guideway, n_el),
-                              _evaluation_rows(guideway, n_el)[0], f1, f_ax,
-                              _rayleigh(guideway, f1))
-    if vehicle.model == "force" and motion == "free":
+    if isinstance(vehicle, Vehicle) and vehicle.model == "force" and motion == "free":
         raise ValueError("motion = 'free': the massless 'force' model has no inertia of its "
                          "own; use motion='prescribed'")
     opts = SolverOptions.from_kwargs(**options)
+    if isinstance(vehicle, Vehicle) and (guideway.irregularity is not None
+                                         or opts.approach_length > 0.0):
+        # a profile and a run-in are the train kernel's: a vehicle runs as its one-block train
+        if opts.contact != "linear":
+            raise ValueError(f"contact = {opts.contact!r}: a run over a track profile or with "
+                             "a run-in (approach_length) uses the linear contact functions; "
+                             "allowed: linear")
+        vehicle = Train.of(vehicle)
+    if isinstance(vehicle, Train):
+        n_el = opts.elements_per_span
+        structure = guideway.structure
+        f1, f_ax = _lowest(structure, n_el)
+        return simulate_train(guideway, vehicle, v0, motion, opts, _mesh(structure, n_el),
+                              _contact_table(structure, n_el),
+                              _evaluation_rows(structure, n_el)[0], f1, f_ax,
+                              _rayleigh(structure, f1))
 
     n_el = opts.elements_per_span
     mesh = _mesh(guideway, n_el)
@@ -166,6 +175,7 @@ def simulate(guideway: Guideway, vehicle: Vehicle, entry_speed: float,
     summary = run_summary(status, info, rows, span_speed, vehicle, v0,
                           _static_max(guideway, vehicle.force_y, n_el), f1, guideway, dt,
                           n_el)
+    summary.update(profile_summary(guideway, 0.0))
     spans = span_table(guideway.n_spans, v0, span_speed, span_energy, span_min_u2,
                        out.span_impact)
     message = status_message(status, t=info[layout.I_T], Y=info[layout.I_Y], t_max=t_max,
@@ -323,10 +333,13 @@ def simulate_train(guideway: Guideway, train: Train, v0: float, motion: str,
                          "of its own; use motion='prescribed'")
     prescribed = motion == "prescribed"
     n_el = opts.elements_per_span
+    structure = guideway.structure
     deck = deck_rows(mesh)
     h_min = float(mesh.h.min())
     dt = step_size(train, prescribed, v0, h_min, f_ax, float(deck.f_c.max()), opts)
-    travel = guideway.length + train.length
+    Y0 = -opts.approach_length if opts.approach_length > 0.0 else 0.0  # not -0.0
+    travel = guideway.length + train.length + opts.approach_length
+    profile = profile_table(guideway, train, Y0, h_min)
     t_max = opts.t_max or opts.time_limit_factor * travel / v0
     max_steps = step_limit(opts, t_max, dt, v0, f_ax,
                            f"the travel of {travel:.6g} m (spans and the train's positions)")
@@ -346,7 +359,8 @@ def simulate_train(guideway: Guideway, train: Train, v0: float, motion: str,
         # the cap and the resolution of the step of each span the train enters (step_size)
         dt_axial=time_step_cap(train, f_ax, float(deck.f_c.max()), opts),
         steps_per_element=0.0 if (opts.dt or (prescribed and train.massless))
-        else train_steps_per_element(train, opts))
+        else train_steps_per_element(train, opts),
+        n_el=n_el, Y0=Y0, profile=profile)
     a0, a1 = rayleigh
     chain = guideway.layout == "simply_supported" and guideway.n_spans > 1
     split = -1 if chain else int(mesh.span_split[0])
@@ -357,27 +371,28 @@ def simulate_train(guideway: Guideway, train: Train, v0: float, motion: str,
                  else np.tile(np.array([0, mesh.n_dofs], dtype=np.int64), (guideway.n_spans, 1)))
     out = integrate_train(mesh.span_start, mesh.span_end, mesh.h, mesh.el_dofs, n_el,
                           span_dofs, table, H_el, deck.H_mid, deck.e_mid, deck.R_acc,
-                          deck.acc_rng, mesh.M_band, mesh.K_band, a0, a1, split, bp, run,
-                          capacity)
+                          deck.acc_rng, mesh.M_band, mesh.K_band, a0, a1, split, bp,
+                          NO_PROFILE if profile is None else profile[2], run, capacity)
     info = out.info
     nrow = int(info[layout.TI_NROWS])
     if modal:
-        sm = _span_modes(guideway, n_el)
+        sm = _span_modes(structure, n_el)
         train_free_vibration(out.hist, out.deck, nrow, out.span_rows, mesh.span_dofs,
                              (sm.span_type, sm.Phi, sm.w2, sm.P_eval),
-                             _midspan_modes(guideway, n_el), out.q, out.vq, mesh.M_band,
+                             _midspan_modes(structure, n_el), out.q, out.vq, mesh.M_band,
                              mesh.K_band, a0, a1,
                              (out.span_min_u2, out.span_peak, out.span_energy, info))
     th, sh, bh = out.hist[:nrow], out.deck[:nrow], out.forces[:nrow]
     code = int(info[layout.TI_STATUS])
     status = STATUS_NAMES.get(code, "diverged")
-    static_mid = _static_envelope(guideway, train, n_el if n_el % 2 == 0 else n_el + 1)
+    static_mid = _static_envelope(structure, train, n_el if n_el % 2 == 0 else n_el + 1)
     spans = train_span_table(guideway, out.span_speed, out.span_energy, out.span_min_u2,
                              out.span_impact, out.span_peak, static_mid, deck, v0)
     blocks = block_results(train, bh, out.state)
     E0 = train.entry_kinetic_energy(v0)
     summary = train_summary(status, info, th, train, v0, out.span_speed, spans, blocks, f1,
                             guideway, dt, n_el, E0, code == layout.EXITED)
+    summary.update(profile_summary(guideway, opts.approach_length))
     lost = blocks["contact_lost_at"]
     message = status_message(status, t=info[layout.TI_T], Y=info[layout.TI_Y], t_max=t_max,
                              max_steps=max_steps, fail_t=info[layout.TI_FAIL_T],
@@ -387,4 +402,48 @@ def simulate_train(guideway: Guideway, train: Train, v0: float, motion: str,
     return SimulationResult(status, message, summary,
                             functools.partial(train_history, th, sh, E0, guideway.n_spans),
                             spans, blocks=blocks,
-                            block_forces=functools.partial(force_table, th, bh, train.n_blocks))
+                            block_forces=functools.partial(force_table, th, bh, train.n_blocks,
+                                                           train.positions, profile))
+
+
+#: The profile table of a smooth track (never read: ``RunOptions.profiled`` is False).
+NO_PROFILE = np.zeros((1, 4))
+
+
+def profile_table(guideway: Guideway, train: Train, Y0: float, h_min: float):
+    """``(s0, ds, coef)``, the table of the guideway's profile over every point a block's
+    contact reaches in the run (from the last block at the start, ``Y0 - train.length``, to
+    the first as the last departs, ``L + train.length``, an element more either side), or
+    None on a smooth track. A profile not defined there is refused before the run, with the
+    range the run needs (:meth:`vsi.Irregularity.check_range`)."""
+    irr = guideway.irregularity
+    if irr is None:
+        return None
+    s_min, s_max = Y0 - train.length - h_min, guideway.length + train.length + h_min
+    irr.check_range(s_min, s_max)
+    s0, ds, coef = irr.kernel_table(s_min, s_max)
+    return float(s0), float(ds), np.ascontiguousarray(coef, dtype=np.float64)
+
+
+def profile_summary(guideway: Guideway, approach_length: float) -> dict:
+    """The summary's record of the track: ``irregularity`` (the profile's description as
+    JSON, :meth:`vsi.Irregularity.describe`; ``""``: smooth), ``irregularity_seed`` (its
+    random seed, -1: none) and ``approach_length`` (m)."""
+    irr = guideway.irregularity
+    desc = None if irr is None else irr.describe()
+    return {"irregularity": "" if desc is None else json.dumps(desc, sort_keys=True),
+            "irregularity_seed": _seed_of(desc), "approach_length": float(approach_length)}
+
+
+def _seed_of(desc) -> int:
+    """The first ``seed`` in a profile's description (a sum lists its parts), else -1."""
+    if isinstance(desc, dict):
+        if desc.get("seed") is not None:
+            return int(desc["seed"])
+        desc = list(desc.values())
+    if isinstance(desc, list):
+        for part in desc:
+            seed = _seed_of(part)
+            if seed >= 0:
+                return seed
+    return -1
