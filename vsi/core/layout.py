@@ -135,7 +135,11 @@ reference to every array of the tuple at every call (two atomic updates each).
  T_TR,     # sum of T_k / R_k (N)
  T_MOFF,   # sum of M_k of the blocks on rigid ground: y1 = Y - p_k moves with Ydot (kg)
  T_F1OFF,  # sum of F1_k of those blocks (N)
- N_TOT) = range(6)
+ T_RDY0,   # on a track profile: Newton's first iterate dY of the step (m)
+ T_RKY,    # ... and there the Y row's stiffness from the blocks on rigid ground (N/m)
+ T_RP,     # ... and the coefficients P0 .. P4 of their residual (train_step.ride_predict)
+ N_TOT) = range(9)
+N_TOT += 4  # T_RP .. T_RP + 4
 # the blocks on the guideway are rng = (k_lo, k_hi): k_lo <= k < k_hi (positions increase
 # towards the rear, so those ahead have departed and those behind are on the approach)
 

@@ -51,12 +51,14 @@ from .layout import (DIVERGED, EXITED, FAIL_NEWTON, FAIL_NONE,
                      S_VZ, S_Z, TH_DISS, TH_DISSS,
                      TH_IMPACT, TH_ITER, TH_JUMP, TH_KB, TH_KS, TH_KV, TH_NON, TH_NUMDISS, TH_P,
                      TH_T, TH_UB, TH_US, TH_VMID, TH_WDRV, TH_WEXT, TH_WIMP, TH_Y, TH_YDOT,
-                     TIME_LIMIT, TI_EXIT_SPEED, TI_E_STRUCT, TI_FAIL_CAUSE, TI_FAIL_T, TI_MIN_U2,
+                     TIME_LIMIT, T_RDY0, T_RKY, T_RP, TI_EXIT_SPEED, TI_E_STRUCT, TI_FAIL_CAUSE,
+                     TI_FAIL_T, TI_MIN_U2,
                      TI_NROWS, TI_NSTEPS, TI_STATUS, TI_T, TI_Y, T_F1OFF, T_IY, T_MOFF, T_SM, T_TR,
                      WIN_NDOF, WIN_ON, X_DQ, X_KQ, X_MV, X_RHS)
 from .profile import profile_at
 from .records import TrainCrossing
-from .train_step import R_1, R_S1, _multipliers, project_train, suspension, train_newton
+from .train_step import (_multipliers, project_train, ride_at, ride_predict, suspension,
+                         train_newton)
 from .window import MARGIN, MAX_DOFS, build_window, new_table, window_covers
 
 # ledger accumulators, entries of the vector ``led``; L_KBF, L_UBF: the kinetic and strain
@@ -124,6 +126,12 @@ def integrate_train(span_start, span_end, h, el_dofs, n_el, span_dofs, table, H_
                                                           LF[0], lo, mid, hi, geo, first,
                                                           last, axial, Sw, wel, wg, X[X_RHS])
                     wel[-1, WIN_ON] = 1 if last >= 0 and wel[-1, WIN_NDOF] > 0 else 0
+                if ride:  # the profile at Newton's first iterate (train_step.ride_predict)
+                    tot[T_RDY0] = (v0 if prescribed else vY) * dt
+                    (tot[T_RKY], tot[T_RP], tot[T_RP + 1], tot[T_RP + 2], tot[T_RP + 3],
+                     tot[T_RP + 4]) = ride_predict(Y, tot[T_RDY0], dt, bp, st, Fb, prof,
+                                                   run.prof_s0, 1.0 / run.prof_ds, rng[0],
+                                                   rng[1])
                 conv, it, dY, P = train_newton(dt, Y, vY, q, LF[fi], lo, mid, hi, bp, bs, Vb,
                                                eb, Fb, st, span_start, h, prof, table, el_dofs,
                                                X, Z, Sw, wel, act, Jm, piv, du, rng, tot, run)
@@ -431,23 +439,25 @@ def _accept(dt, dY, P, Y, q, vq, X, bp, bs, n_spans, Vb, eb, Fb, st, bh, r, led,
     for k in range(0 if every else k_lo, n_blk if every else k_hi):
         on = k_lo <= k < k_hi
         rides = ride and has_inertia(bp, k)
+        r1 = rs1 = 0.0
+        if rides:  # the profile at the end of the step (train_step.ride_predict, ride_at)
+            r1, rs1 = ride_at(Fb, k, dY - tot[T_RDY0])
         if rides and not on and bp[k].k_s == 0.0:
             # an unsprung block on rigid ground: y2 = r(S_k) (most of a long train on a short
             # guideway: the short way)
-            r1 = Fb[k, 4, R_1]
             dy2 = r1 - st[k, S_G2]
             dW += bp[k].F2 * dy2
             st[k, S_VY2] = c_v * dy2 - st[k, S_VY2]
             st[k, S_G2] = st[k, S_R] = r1
-            st[k, S_RS] = Fb[k, 4, R_S1]
+            st[k, S_RS] = rs1
             continue
         if not (on or rides or bp[k].k_s > 0.0):
             continue
         g1n, g2n = position(Fb, k, 1, bp, bs, n_spans)
         if rides:
-            g2n += Fb[k, 4, R_1]  # the profile at the end of the step (train_step._ride)
-            st[k, S_R] = Fb[k, 4, R_1]
-            st[k, S_RS] = Fb[k, 4, R_S1]
+            g2n += r1
+            st[k, S_R] = r1
+            st[k, S_RS] = rs1
         dy1 = dY + g1n - st[k, S_G1]
         dy2 = g2n - st[k, S_G2]
         if bp[k].k_s > 0.0:

@@ -34,14 +34,14 @@ their exact discrete gradient).
 
 import numpy as np
 
-from ._jit import hold, jit
+from ._jit import hold, jit, jit_inline
 from .banded import U, band_matvec, band_solve, band_solve_split
 from .blocks import (block_fields, contact_functions, contact_rows, end_fields_dots,
                      has_inertia, locate_block, scatter, scatter_step, slopes)
 from .dense import lu_factor, lu_solve
 from .window import G_HI, G_LO
 from .layout import (S_G1, S_G1Y, S_G2, S_G2Y, S_L1, S_L2, S_R, S_RS, S_VY1, S_VY2,
-                     S_VZ, S_Z, T_F1OFF, T_IY,
+                     S_VZ, S_Z, T_F1OFF, T_IY, T_RDY0, T_RKY, T_RP,
                      T_MOFF, T_SM, T_TR, WIN_FIRST, WIN_LAST, WIN_ON, X_DQ, X_KQ, X_MV,
                      X_Q1, X_QBAR, X_RHS)
 
@@ -98,12 +98,17 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
 
     On a track with a profile (``run.profiled``; ``prof`` its table, :mod:`vsi.core.profile`)
     every block with inertia rides it: ``y2_k`` gains ``r(S_k)``, ``G_kY`` its secant over the
-    step, on the guideway and off it (:func:`_ride`; on return ``Fb[k, 4]`` holds ``r`` and
-    ``r'`` at the end of the step). Off it, ``lam2_k`` is an explicit function of ``dY`` (as a
-    ``magnet_c``'s ``lam1``): it enters the ``Y`` row alone, with its stiffness.
+    step, on the guideway and off it, from :func:`ride_predict` at the first iterate (``dY =
+    tot[T_RDY0]``, the stiffness of the blocks off the guideway ``tot[T_RKY]``) and its
+    Taylor series past it (:func:`ride_at`). Off the guideway ``lam2_k`` is an explicit
+    function of ``dY`` (as a ``magnet_c``'s ``lam1``): it enters the ``Y`` row alone. Their
+    ``lam2`` and ``G2Y`` are not kept in ``st`` (no force is recorded off the guideway): the
+    multipliers a block brings onto the guideway, Newton's first guess there, are those of a
+    smooth track, so that a profile of zero elevation gives a smooth track's numbers bit for
+    bit.
     """
-    prescribed, ride, n_el = run.prescribed, run.profiled, run.n_el
-    p_s0, p_inv = run.prof_s0, 1.0 / run.prof_ds  # the profile's table (s0: a suspension's)
+    prescribed, ride, n_el, n_blk = run.prescribed, run.profiled, run.n_el, bp.shape[0]
+    p_inv = 1.0 / run.prof_ds
     tol, max_it = run.newton_tol, run.newton_max_iter
     Y_scale, L_scale, q_scale = run.Y_scale, run.load_scale, run.q_scale
     k2 = 2.0 / dt**2
@@ -117,17 +122,29 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
     o = 0 if prescribed else 1
     m, nu = _unknowns(bp, k_lo, k_hi, o, act)
     dY = run.v0 * dt if prescribed else vY * dt
-    dY_prev = dY
     conv = False
     it = 0
     P = 0.0
     while True:
         Y1 = Y + dY
-        RY_off = kY_off = 0.0
-        if ride:  # the profile under every block with inertia (_ride)
-            RY_off, kY_off = _ride(it, Y, dY, dY_prev, dY_small, dt, bp, st, Fb, prof, p_s0,
-                                   p_inv, k_lo, k_hi)
-            dY_prev = dY
+        # on a profile: the iterate past the first (ride_predict), and the Y row's part from
+        # the blocks on rigid ground, which ride it alone
+        d = dY - tot[T_RDY0]
+        RY_off = 0.0
+        if ride:
+            if abs(d) * p_inv > TAYLOR:
+                conv = False  # moved too far for the profile's series: halve the step
+                break
+            if abs(dY) >= dY_small:
+                RY_off = (tot[T_RP] + d * (tot[T_RP + 1] + d * (tot[T_RP + 2] + d * (
+                    tot[T_RP + 3] + d * tot[T_RP + 4])))) / dY
+            else:  # the midpoint derivative: block by block
+                for k in range(n_blk):
+                    K = Fb[k, 4, R_K]
+                    if K == 0.0 or k_lo <= k < k_hi:
+                        continue
+                    r1, rs1 = ride_at(Fb, k, d)
+                    RY_off += 0.5 * (st[k, S_RS] + rs1) * (K * r1 - Fb[k, 4, R_B])
         # the structure's increment under the current multipliers
         for i in range(lo, hi):
             X[X_RHS, i] = c_v * X[X_MV, i] - X[X_KQ, i]
@@ -161,15 +178,16 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
                 s1a, s2a = slopes(Fb, k, 2, bp)
                 s1b, s2b = slopes(Fb, k, 3, bp)
                 G1Y, G2Y = 0.5 * (s1a + s1b), 0.5 * (s2a + s2b)
-            if ride and has_inertia(bp, k):  # the profile's secant (_ride)
-                G2Y += ((Fb[k, 4, R_1] - Fb[k, 4, R_0]) / dY if abs(dY) >= dY_small
-                        else 0.5 * (st[k, S_RS] + Fb[k, 4, R_S1]))
+            r1 = 0.0
+            if ride and has_inertia(bp, k):  # the profile's secant (ride_predict)
+                r1, rs1 = ride_at(Fb, k, d)
+                G2Y += ((r1 - Fb[k, 4, R_0]) / dY if abs(dY) >= dY_small
+                        else 0.5 * (st[k, S_RS] + rs1))
             st[k, S_G1Y] = G1Y
             st[k, S_G2Y] = G2Y
             if has_inertia(bp, k):
                 g1, g2 = contact_functions(Fb, k, 1, bp)
-                if ride:
-                    g2 += Fb[k, 4, R_1]
+                g2 += r1  # the profile (0 on a smooth track)
                 kM = k2 * bp[k].M
                 sK, s0, _, _ = suspension(bp, st, k, dt)
                 # the multipliers the block's position asks for (its midpoint equations)
@@ -188,7 +206,8 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
             l1, l2 = _multipliers(bp, st, k)
             RY += G1Y * l1 + G2Y * l2
         RY += RY_off
-        kY += kY_off
+        if it == 0:
+            kY += tot[T_RKY]
         if prescribed:
             P = RY
         else:
@@ -226,82 +245,81 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
 # the profile's numbers of block k over a step, in its scratch row Fb[k, 4] (free while Newton
 # runs: the projections alone use it): the suspension-eliminated stiffness K and offset B of
 # lam2 = K r1 - B (off the guideway; K = 0: a massless block, which does not ride), r at the
-# start, r, r' and r'' at the end (Newton's iterate)
+# start, and r, r', r'' at the end of the step as Newton's first iterate puts it
 R_K, R_B, R_0, R_1, R_S1, R_SS1 = range(6)
-#: Newton's later iterates move the blocks' contact points by far less than a cell of the
-#: profile: where the iterate moved by at most this fraction of a cell, the profile at the
-#: blocks is carried over by its Taylor series to the curvature (its error, the third
-#: derivative times dY^3 / 6, is below 1e-16 m for any profile the tables hold: their cells
-#: are a 32nd of the shortest wave).
-TAYLOR = 1e-5
+#: Newton's iterates move the blocks' contact points from the first by far less than a cell of
+#: the profile: there the profile at the blocks is its Taylor series to the curvature about the
+#: first iterate (:func:`ride_predict`), whose remainder, the third derivative times d^3 / 6, is
+#: below 1e-16 m at d = 1e-3 cells for any profile a table holds (cells of a 32nd of the
+#: shortest wave). An iterate that moves further fails the step, which is then halved.
+TAYLOR = 1e-3
 
 
 @jit
-def _ride(it, Y, dY, dY_prev, dY_small, dt, bp, st, Fb, prof, s0, inv_ds, k_lo, k_hi):
+def ride_predict(Y, dY, dt, bp, st, Fb, prof, s0, inv_ds, k_lo, k_hi):
     """Every block with inertia on a track with a profile (``prof``, cells of ``1 / inv_ds``
-    from ``s0``, :mod:`vsi.core.profile`), at the step's iterate ``dY`` (the one before:
-    ``dY_prev``): ``r`` and its first two derivatives at the end of the step into ``Fb[k, 4,
-    R_1]``, ``R_S1``, ``R_SS1`` (the row's layout ``R_*``; its constants set at the first
-    iterate, ``it = 0``), from the table, or from the last iterate's by their Taylor series
-    where the iterate moved by less than ``TAYLOR`` cells. Returns ``(RY, kY)``: the ``Y``
-    row's residual and stiffness from the blocks on the rigid approach or departure, where
-    ``y2_k = r(S_k)`` and ``lam2_k = (2 M / dt^2 + s_K)(r1 - r0) - 2 M / dt ydot2 - F2 - s_0``
-    (the suspension eliminated as on the guideway, :func:`suspension`) is a function of ``dY``
-    alone: ``G2Y lam2`` and ``(2 M / dt^2 + s_K) G2Y dr/dS``, ``G2Y`` the secant of ``r`` over
-    the step (its midpoint derivative where the step hardly moves). Their ``lam2`` and
-    ``G2Y`` are not kept in ``st`` (no force is recorded off the guideway): the multipliers a
-    block brings onto the guideway, Newton's first guess there, are those of a smooth track,
-    so that a profile of zero elevation gives a smooth track's numbers bit for bit.
+    from ``s0``, :mod:`vsi.core.profile`), at Newton's first iterate ``dY`` of a step of
+    ``dt`` from ``Y``: the row ``Fb[k, 4]`` (layout ``R_*``), from the table. Returns the ``Y``
+    row's stiffness there from the blocks on the rigid approach or departure, where ``y2_k =
+    r(S_k)`` and ``lam2_k = K r1 - B`` with ``K = 2 M / dt^2 + s_K``, ``B = K r0 + 2 M / dt
+    ydot2 + F2 + s_0`` (the suspension eliminated as on the guideway, :func:`suspension`),
+    ``K G2Y r'``, and the coefficients ``P0 .. P4`` of their part of its residual at any
+    later iterate ``d`` past this one, ``sum_k G2Y lam2 = P(d) / (dY + d)``: with the Taylor
+    series ``r1 = r + s d + w d^2 / 2`` (:func:`ride_at`), ``(r1 - r0) lam2`` is a
+    polynomial of degree four in ``d``, and so is its sum. Returns ``(kY, P0, .., P4)``.
 
-    Most of a long train is off a short guideway, and this loop is most of what a profile
-    adds to its step: hence the Taylor series (a table look-up costs 6 to 7 ns a block), the
-    products with ``1 / ds`` and ``1 / dY`` rather than divisions (a few ulps, where the
-    energy identity needs ``G2Y dY = r1 - r0`` to round-off) and the cell by truncation (the
-    floor wherever the cell is not clamped to the first). A leaf with one exit.
-    """
-    d = dY - dY_prev
-    taylor = it > 0 and abs(d) * inv_ds <= TAYLOR
-    Y1, last, k2 = Y + dY, prof.shape[0] - 1, 2.0 / dt**2
-    secant = abs(dY) >= dY_small
-    inv_dY = 1.0 / dY if secant else 0.0
-    RY = kY = 0.0
-    for k in range(bp.shape[0]):  # one pass: its branches go the same way for every block
-        if it == 0:  # the step's constants
-            M, kk = bp[k].M, bp[k].k_s
-            K = B = 0.0
-            if M > 0.0 or kk > 0.0:
-                sK = s_0 = 0.0
-                if kk > 0.0:
-                    sK, s_0, _, _ = suspension(bp, st, k, dt)
-                kM = k2 * M
-                K = kM + sK
-                B = K * st[k, S_G2] + kM * dt * st[k, S_VY2] + bp[k].F2 + s_0
-            Fb[k, 4, R_K] = K
-            Fb[k, 4, R_B] = B
-            Fb[k, 4, R_0] = st[k, S_R]
-        K = Fb[k, 4, R_K]
-        if K == 0.0:
-            continue
-        if taylor:
-            rs, rss = Fb[k, 4, R_S1], Fb[k, 4, R_SS1]
-            r1 = Fb[k, 4, R_1] + d * (rs + 0.5 * d * rss)
-            rs1 = rs + d * rss
-        else:
+    Called by the time loop before :func:`train_newton`, which carries the profile to its
+    later iterates by that series (a table look-up costs 5 to 7 ns a block, and most of a
+    long train is off a short guideway: the sum is then one polynomial, whatever the train's
+    length). It multiplies by ``1 / ds`` rather than divide, and takes the cell by truncation
+    (the floor wherever the cell is not clamped to the first). A leaf with one exit."""
+    k2 = 2.0 / dt**2
+    Y1, last = Y + dY, prof.shape[0] - 1
+    inv_dY = 1.0 / dY if dY != 0.0 else 0.0
+    kY = P0 = P1 = P2 = P3 = P4 = 0.0
+    for k in range(bp.shape[0]):
+        M, kk = bp[k].M, bp[k].k_s
+        K = B = 0.0
+        if M > 0.0 or kk > 0.0:
+            sK = s_0 = 0.0
+            if kk > 0.0:
+                sK, s_0, _, _ = suspension(bp, st, k, dt)
+            kM = k2 * M
+            K = kM + sK
+            B = K * st[k, S_G2] + kM * dt * st[k, S_VY2] + bp[k].F2 + s_0
             x = (Y1 - bp[k].pos - s0) * inv_ds
             i = min(max(int(x), 0), last)
             x -= i
             c1, c2, c3 = prof[i, 1], prof[i, 2], prof[i, 3]
             r1 = prof[i, 0] + x * (c1 + x * (c2 + x * c3))
             rs1 = (c1 + x * (2.0 * c2 + 3.0 * x * c3)) * inv_ds
-            Fb[k, 4, R_SS1] = (2.0 * c2 + 6.0 * x * c3) * inv_ds * inv_ds
-        Fb[k, 4, R_1] = r1
-        Fb[k, 4, R_S1] = rs1
-        if not k_lo <= k < k_hi:
-            G2Y = (r1 - Fb[k, 4, R_0]) * inv_dY if secant else 0.5 * (st[k, S_RS] + rs1)
-            RY += G2Y * (K * r1 - Fb[k, 4, R_B])
-            kY += K * G2Y * rs1
+            Fb[k, 4, R_1] = r1
+            Fb[k, 4, R_S1] = rs1
+            w = (2.0 * c2 + 6.0 * x * c3) * inv_ds * inv_ds
+            Fb[k, 4, R_SS1] = w
+            if not k_lo <= k < k_hi:
+                a = r1 - st[k, S_R]
+                kY += K * a * inv_dY * rs1
+                v0 = K * r1 - B
+                aKv = a * K + v0
+                P0 += a * v0
+                P1 += rs1 * aKv
+                P2 += K * rs1 * rs1 + 0.5 * w * aKv
+                P3 += K * rs1 * w
+                P4 += 0.25 * K * w * w
+        Fb[k, 4, R_K] = K
+        Fb[k, 4, R_B] = B
+        Fb[k, 4, R_0] = st[k, S_R]
     hold(bp, st, Fb, prof)
-    return RY, kY
+    return kY, P0, P1, P2, P3, P4
+
+
+@jit_inline
+def ride_at(Fb, k, d):
+    """``(r, r')`` under block ``k`` at the iterate ``d`` past Newton's first: the Taylor
+    series of :func:`ride_predict`'s row ``Fb[k, 4]``."""
+    rs, rss = Fb[k, 4, R_S1], Fb[k, 4, R_SS1]
+    return Fb[k, 4, R_1] + d * (rs + 0.5 * d * rss), rs + d * rss
 
 
 @jit
