@@ -12,6 +12,7 @@ import numpy as np
 import pandas as pd
 
 from .cases import PARAMETER_COLUMNS, TRAIN_PARAMETER_COLUMNS, build_inputs
+from .profiles import COLUMNS as PROFILE_COLUMNS
 
 # Summary keys copied into cases.parquet, in this order, after the parameters and case_id.
 RESULT_COLUMNS = ("status", "message", "exit_speed", "velocity_ratio_exit", "velocity_drop_pct",
@@ -27,9 +28,11 @@ SPAN_COLUMNS = ("case_id", "span", "speed_at_span_end", "cumulative_velocity_dro
                 "energy_to_structure_cumulative", "max_deflection_in_span")
 FLOAT_RESULTS = tuple(c for c in (*RESULT_COLUMNS, *EXTRA_COLUMNS)
                       if c not in ("status", "message", "contact_lost", "n_steps"))
-#: A train campaign's cases also carry the deck's response (``vsi.simulate`` with a Train).
+#: A train campaign's cases also carry the deck's response (``vsi.simulate`` with a Train)
+#: and the largest sprung-mass acceleration of its blocks (NaN for a train without one).
 DECK_COLUMNS = ("max_deck_acceleration", "max_acceleration_midspan", "max_deflection_midspan",
-                "static_deflection_midspan", "daf_midspan", "f_c_hz", "dissipated_suspension")
+                "static_deflection_midspan", "daf_midspan", "f_c_hz", "dissipated_suspension",
+                "max_sprung_acceleration")
 DECK_SPAN_COLUMNS = ("max_deflection_midspan", "max_deflection_midspan_t",
                      "max_deflection_midspan_Y", "max_acceleration_midspan",
                      "max_acceleration_midspan_t", "max_acceleration_midspan_Y",
@@ -74,12 +77,13 @@ def run_case(case: dict, solver: dict, points_per_span: int):
 
     trained = "train_spec" in case
     params = TRAIN_PARAMETER_COLUMNS if trained else PARAMETER_COLUMNS
+    params = (*params, *PROFILE_COLUMNS) if "irregularity" in case else params
     row = {k: case[k] for k in (*params, "case_id")}
     blocks = pd.DataFrame(columns=list(BLOCK_COLUMNS[1:]))
     start = time.perf_counter()
     try:
-        if case.get("train_error"):
-            raise ValueError(case["train_error"])
+        if case.get("train_error") or case.get("irregularity_error"):
+            raise ValueError(case.get("train_error") or case["irregularity_error"])
         guideway, vehicle = build_inputs(case)
         result = vsi.simulate(guideway, vehicle, entry_speed=case["entry_speed"],
                               motion=case["motion"], **solver)
@@ -100,6 +104,9 @@ def run_case(case: dict, solver: dict, points_per_span: int):
             for k in DECK_COLUMNS:
                 row[k] = _number(s.get(k))
             blocks = result.blocks.copy()
+            sprung = blocks["max_sprung_acceleration"].to_numpy(dtype=float)
+            row["max_sprung_acceleration"] = (float(np.nanmax(sprung))
+                                              if np.isfinite(sprung).any() else math.nan)
             history = downsample(result.history, points_per_span * int(case["n_spans"]))
         else:
             history = downsample(result.history, points_per_span)
@@ -122,7 +129,9 @@ def run_case(case: dict, solver: dict, points_per_span: int):
 def cases_frame(rows: list[dict]) -> pd.DataFrame:
     """The cases table with its columns in the documented order and fixed dtypes."""
     trained = any("train" in r for r in rows)
+    profiled = any("irregularity" in r for r in rows)
     params = TRAIN_PARAMETER_COLUMNS if trained else PARAMETER_COLUMNS
+    params = (*params, *PROFILE_COLUMNS) if profiled else params
     deck = DECK_COLUMNS if trained else ()
     columns = [*params, "case_id", *RESULT_COLUMNS, *EXTRA_COLUMNS, *deck]
     df = pd.DataFrame([{c: r.get(c) for c in columns} for r in rows], columns=columns)
@@ -136,6 +145,9 @@ def cases_frame(rows: list[dict]) -> pd.DataFrame:
             df[c] = df[c].astype("float64")
         for c in ("n_spans", "n_axles", "resonance_order"):
             df[c] = df[c].astype("int64")
+    if profiled:
+        df["seed"] = df["seed"].astype("int64")
+        df["irregularity"] = df["irregularity"].astype("object")
     return df
 
 

@@ -19,7 +19,7 @@ import math
 
 import pandas as pd
 
-from . import railway
+from . import profiles, railway
 from .cost import batch_runtime_min as _runtime_min
 from .cost import estimated_cost_s
 
@@ -41,8 +41,10 @@ def reference(config: dict) -> dict:
 
 
 def parameter_columns(cases: pd.DataFrame) -> tuple[str, ...]:
-    """The parameter columns of a case table (a vehicle's or a train's campaign)."""
-    return TRAIN_PARAMETER_COLUMNS if "train" in cases.columns else PARAMETER_COLUMNS
+    """The parameter columns of a case table (a vehicle's or a train's campaign; with a
+    track profile, its ``seed`` and ``irregularity``)."""
+    out = TRAIN_PARAMETER_COLUMNS if "train" in cases.columns else PARAMETER_COLUMNS
+    return (*out, *profiles.COLUMNS) if "irregularity" in cases.columns else out
 
 
 def case_table(config: dict) -> pd.DataFrame:
@@ -72,11 +74,19 @@ def case_table(config: dict) -> pd.DataFrame:
 def train_case_table(config: dict) -> pd.DataFrame:
     """The cases of a train campaign: the product of the sweep axes (``train`` a spec or a
     list of them), then, fastest, the speeds: ``speeds_kmh`` with each train's resonance
-    speeds on the case's guideway (``vsi.campaign.railway.speeds``), or ``entry_speed``."""
+    speeds on the case's guideway (``vsi.campaign.railway.speeds``), or ``entry_speed``.
+    With a track profile the seed is an axis (where ``sweep.seed`` is written, else the
+    last), whose values ``smooth_reference`` opens with a smooth-track case
+    (``vsi.campaign.profiles``)."""
     g = config["guideway"]
     n_el = int((config.get("solver") or {}).get("elements_per_span") or 16)
     kmh = config.get("speeds_kmh")
     axes = [(k, v) for k, v in config["sweep"].items() if not (kmh and k == "entry_speed")]
+    profiled = profiles.has_profile(config)
+    if profiled:
+        track = ("seed", profiles.track_values(config))
+        axes = [track if k == "seed" else (k, v) for k, v in axes]
+        axes += [] if "seed" in config["sweep"] else [track]
     base = {"motion": config["motion"], "entry_speed": config["entry_speed"],
             "train": config["train"], "model": None,
             **{k: g[k] for k in GUIDEWAY_KEYS}, "damping_f2": g.get("damping_f2")}
@@ -101,6 +111,8 @@ def train_case_table(config: dict) -> pd.DataFrame:
             row.update(train=str(row["train"]), n_axles=0, train_length=math.nan,
                        train_error=f"{type(exc).__name__}: {exc}")
         row["train_spec"] = json.dumps(spec, sort_keys=True)
+        if profiled:
+            _set_profile(row, config["irregularity"])
         if kmh:
             D = None if "train_error" in row else railway.coach_length(spec)
             for v, order in railway.speeds(kmh, f1, D, config["resonances"]):
@@ -110,28 +122,65 @@ def train_case_table(config: dict) -> pd.DataFrame:
             rows.append({**row, "speed_kmh": row["entry_speed"] * railway.KMH,
                          "resonance_order": 0})
     width = max(4, len(str(len(rows) - 1)))
-    extra = [c for c in ("train_spec", "train_error") if any(c in r for r in rows)]
-    df = pd.DataFrame(rows, columns=[*TRAIN_PARAMETER_COLUMNS, *extra])
+    extra = [c for c in ("train_spec", "train_error", "irregularity_spec",
+                         "irregularity_error") if any(c in r for r in rows)]
+    params = [*TRAIN_PARAMETER_COLUMNS, *(profiles.COLUMNS if profiled else ())]
+    df = pd.DataFrame(rows, columns=[*params, *extra])
     df["case_id"] = [f"c{i:0{width}d}" for i in range(len(df))]
     for k in ("entry_speed", "speed_kmh", "train_length", "span_length", "EI", "EA",
               "mass_per_length", "damping_ratio", "damping_f2"):
         df[k] = df[k].astype("float64")
-    for k in ("n_spans", "n_axles", "resonance_order"):
+    for k in ("n_spans", "n_axles", "resonance_order", *(("seed",) if profiled else ())):
         df[k] = df[k].astype("int64")
     return df
 
 
-def build_inputs(case: dict):
-    """``(Guideway, Vehicle)`` of one case, or ``(Guideway, Train)`` of a train campaign's;
-    raises ``ValueError`` on an invalid field."""
-    from .. import Guideway, Vehicle
+def _set_profile(row: dict, entry) -> None:
+    """A train case's ``seed``, ``irregularity`` (the profile's description) and
+    ``irregularity_spec`` (what builds it), from its track value in ``row["seed"]`` (None:
+    the smooth reference); ``irregularity_error`` where the profile cannot be built."""
+    if row["seed"] is None:
+        row.update(seed=profiles.NO_SEED, irregularity=profiles.SMOOTH, irregularity_spec="")
+        return
+    row["irregularity_spec"] = profiles.case_spec(entry, row["seed"])
+    try:
+        row["irregularity"] = profiles.description(_profile(row))
+    except ValueError as exc:
+        row.update(irregularity=profiles.SMOOTH, irregularity_error=str(exc))
+
+
+def _profile(case: dict):
+    """The ``vsi.Irregularity`` of a case (its smooth guideway for dipped joints)."""
+    spec = case["irregularity_spec"]
+    joints = any(t["kind"] == "dipped_joints" for t in json.loads(spec))
+    return profiles.build(spec, smooth_guideway(case) if joints else None)
+
+
+def smooth_guideway(case: dict):
+    """The ``vsi.Guideway`` of a case, without its track profile."""
+    from .. import Guideway
 
     f2 = case.get("damping_f2")
-    guideway = Guideway(spans=[case["span_length"]] * int(case["n_spans"]), EI=case["EI"],
-                        EA=case["EA"], mass_per_length=case["mass_per_length"],
-                        layout=case["layout"], damping_ratio=case["damping_ratio"],
-                        **({} if f2 is None or (isinstance(f2, float) and math.isnan(f2))
-                           else {"damping_f2": f2}))
+    return Guideway(spans=[case["span_length"]] * int(case["n_spans"]), EI=case["EI"],
+                    EA=case["EA"], mass_per_length=case["mass_per_length"],
+                    layout=case["layout"], damping_ratio=case["damping_ratio"],
+                    **({} if f2 is None or (isinstance(f2, float) and math.isnan(f2))
+                       else {"damping_f2": f2}))
+
+
+def build_inputs(case: dict):
+    """``(Guideway, Vehicle)`` of one case, or ``(Guideway, Train)`` of a train campaign's
+    (with the case's track profile, if any); raises ``ValueError`` on an invalid field."""
+    import dataclasses
+
+    from .. import Vehicle
+
+    guideway = smooth_guideway(case)
+    if case.get("irregularity_spec"):
+        if "irregularity" not in {f.name for f in dataclasses.fields(guideway)}:
+            raise ValueError("irregularity: this version of vsi.Guideway takes no track "
+                             "profile")
+        guideway = dataclasses.replace(guideway, irregularity=_profile(case))
     if "train_spec" in case:
         return guideway, railway.build_train(case["train_spec"])
     vehicle = Vehicle(**{k: case[k] for k in VEHICLE_KEYS})

@@ -17,6 +17,7 @@ import jsonschema
 import yaml
 
 from .._validate import did_you_mean as _close_match
+from .profiles import expand_seeds
 
 _NUMBER = re.compile(r"^\s*[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*$")
 
@@ -68,13 +69,33 @@ def _as_number(value, integer: bool):
     return value
 
 
-def _coerce(value, schema: dict, root: dict):
-    """Coerce numeric strings where ``schema`` asks for a number (following ``$ref``)."""
+def _resolve(schema: dict, root: dict) -> dict:
     if "$ref" in schema:
         node = root
         for part in schema["$ref"].lstrip("#/").split("/"):
             node = node[part]
-        schema = node
+        return {**node, **{k: v for k, v in schema.items() if k != "$ref"}}
+    return schema
+
+
+def _properties(schema: dict, value: dict, root: dict) -> dict | None:
+    """The properties ``schema`` gives a mapping ``value``: its own, its ``allOf``'s and
+    those of each ``then`` whose ``if`` names the value's ``const`` (an irregularity's kind)."""
+    props = schema.get("properties")
+    for sub in schema.get("allOf", ()):
+        sub = _resolve(sub, root)
+        test = sub.get("if", {}).get("properties", {})
+        if "if" in sub and all(value.get(k) == t.get("const") for k, t in test.items()):
+            props = {**(props or {}), **sub["then"].get("properties", {})}
+        elif "if" not in sub:
+            more = _properties(sub, value, root)
+            props = props if more is None else {**(props or {}), **more}
+    return props
+
+
+def _coerce(value, schema: dict, root: dict):
+    """Coerce numeric strings where ``schema`` asks for a number (following ``$ref``)."""
+    schema = _resolve(schema, root)
     kind = schema.get("type")
     kinds = kind if isinstance(kind, list) else [kind]
     if "number" in kinds or "integer" in kinds:
@@ -82,7 +103,7 @@ def _coerce(value, schema: dict, root: dict):
     if "array" in kinds and isinstance(value, list) and "items" in schema:
         return [_coerce(v, schema["items"], root) for v in value]
     if "object" in kinds and isinstance(value, dict):
-        props = schema.get("properties")
+        props = _properties(schema, value, root)
         if props is None:  # free-form numerical options (solver): coerce every numeric string
             return {k: _as_number(v, False) for k, v in value.items()}
         return {k: _coerce(v, props[k], root) if k in props else v for k, v in value.items()}
@@ -130,6 +151,10 @@ def _describe(err: jsonschema.ValidationError) -> str:
     bounds = {"minimum": ">=", "exclusiveMinimum": ">", "maximum": "<=", "exclusiveMaximum": "<"}
     if v in bounds:
         return f"{key} = {value!r}: must be {bounds[v]} {s[v]:g}"
+    if v == "required":
+        missing = [k for k in s["required"] if k not in value]
+        return (f"{key}: missing {', '.join(missing)} (required: "
+                f"{', '.join(s['required'])})")
     if v == "minItems":
         return f"{key} = {value!r}: must be a non-empty list of values"
     if v == "uniqueItems":
@@ -169,6 +194,7 @@ def validate(config: dict, schema: dict, *, check_cases: bool = True) -> dict:
     if errors:
         raise ConfigError(list(dict.fromkeys(errors)))
     config = _fill_defaults(config, schema)
+    config["sweep"] = expand_seeds(config["sweep"])
     if check_cases:
         errors = _semantic_errors(config)
         if errors:
@@ -186,12 +212,16 @@ def _train_errors(config: dict) -> list[str]:
     if not trained:
         given = [k for k, on in (("speeds_kmh", kmh is not None), ("sweep.train", "train" in sweep),
                                  ("resonances", config.get("resonances")),
-                                 ("guideway.damping_f2", g.get("damping_f2") is not None))
+                                 ("guideway.damping_f2", g.get("damping_f2") is not None),
+                                 ("irregularity", config.get("irregularity") is not None),
+                                 ("smooth_reference", config.get("smooth_reference")),
+                                 ("sweep.seed", "seed" in sweep))
                  if on]
         if g.get("damping_ratio") == "eurocode":
             given.append("guideway.damping_ratio = 'eurocode'")
         return [f"{k}: only for a train campaign (give train: an HSLM name, a CSV axle list "
-                "or a mapping of blocks)" for k in given]
+            "or a mapping of blocks; one vehicle is a train of one block, train: {blocks: "
+            "[{position: 0.0}], model: ...})" for k in given]
     if kmh is not None and kmh["stop"] < kmh["start"]:
         errors.append(f"speeds_kmh.stop = {kmh['stop']!r}: must be >= speeds_kmh.start = "
                       f"{kmh['start']!r}")
@@ -204,7 +234,7 @@ def _train_errors(config: dict) -> list[str]:
         errors.append("guideway.deck = None: damping_ratio eurocode needs the deck of Table "
                       "6.6; allowed values: steel_composite, prestressed_concrete, "
                       "reinforced_concrete")
-    allowed = [*TRAIN_AXES, *GUIDEWAY_KEYS]
+    allowed = [*TRAIN_AXES, "seed", *GUIDEWAY_KEYS]
     errors += [f"sweep.{k}: not an axis of a train campaign (a block's fields go in train:); "
                f"allowed axes: {', '.join(allowed)}" for k in sweep if k not in allowed]
     if "train" in sweep:
@@ -216,8 +246,10 @@ def _train_errors(config: dict) -> list[str]:
 
 def _semantic_errors(config: dict) -> list[str]:
     from .cases import MAX_CASES, build_inputs, case_table
+    from .profiles import config_errors
 
     errors = _train_errors(config)
+    errors += config_errors(config) if not errors else []
     if errors:
         return errors
     n = math.prod(len(v) for v in config["sweep"].values())
@@ -237,9 +269,15 @@ def _semantic_errors(config: dict) -> list[str]:
             errors.append(f"train = {row['train']!r}: {row['train_error']} (case "
                           f"{row['case_id']}: {where})")
             continue
+        if isinstance(row.get("irregularity_error"), str):
+            errors.append(f"{row['irregularity_error']} (case {row['case_id']}: {where})")
+            continue
         try:
             build_inputs(row)
         except ValueError as exc:
+            if _field(exc).startswith("irregularity"):
+                errors.append(f"{exc} (case {row['case_id']}: {where})")
+                continue
             group = "train" if trained and _field(exc) not in config["guideway"] else (
                 "vehicle" if not trained and _field(exc) in config["vehicle"] else "guideway")
             errors.append(f"{group}.{exc} (case {row['case_id']}: {where})")

@@ -11,13 +11,14 @@ guideway but one span's on a chain of simply supported spans, whose spans left b
 in their modes. ``f_ax = sqrt(EA / A_p) / (4 L_ax)`` is the lowest axial frequency of a bar
 fixed at one end, ``L_ax`` the whole guideway (continuous) or one span (chain).
 
-A train (a case with ``n_axles``) is stepped until its last block has left,
-``(L_total + train_length) / (v0 dt)`` steps, each ``TRAIN_STEP_S + DOF_S x n_stepped +
-BLOCK_S x n_on`` (every block on the guideway loads it and has its contact evaluated each
-step; Newton on the multipliers makes a block with inertia ``INERTIA_FACTOR`` times dearer,
-and its dense Jacobian adds ``INERTIA_PAIR_S x n_on^2``; a block on the approach or
-departure costs nothing). ``n_on`` is the blocks on the guideway
-on average over the travel, ``n_axles L_total / (L_total + train_length)``; ``n_stepped``
+A train (a case with ``n_axles``) is stepped from its first block ``approach_length`` before
+the first span (solver option, default 0) until its last block has left,
+``(approach_length + L_total + train_length) / (v0 dt)`` steps, each
+``TRAIN_STEP_S + DOF_S x n_stepped + BLOCK_S x n_on`` (every block on the guideway loads it
+and has its contact evaluated each step; Newton on the multipliers makes a block with inertia
+``INERTIA_FACTOR`` times dearer, and its dense Jacobian adds ``INERTIA_PAIR_S x n_on^2``; a
+block on the approach or departure costs nothing). ``n_on`` is the blocks on the guideway
+on average over the travel, ``n_axles L_total / travel``; ``n_stepped``
 every unknown of a continuous guideway, on a chain those of the spans under the train,
 ``min(n_spans, train_length / L + 1)``. Its step is ``1 / (40 f_c)`` for massless moving
 forces under prescribed motion; for blocks with inertia the finest of ``1 / (40 f_c)``, the
@@ -95,7 +96,8 @@ def _train_cost(cases: pd.DataFrame, solver: dict, n_el: float,
     L = cases["span_length"].to_numpy(dtype=float)
     v0 = cases["entry_speed"].to_numpy(dtype=float)
     axles = cases["n_axles"].to_numpy(dtype=float)
-    travel = n * L + np.nan_to_num(cases["train_length"].to_numpy(dtype=float))
+    travel = _option(solver, "approach_length", 0.0) + n * L \
+        + np.nan_to_num(cases["train_length"].to_numpy(dtype=float))
     force = (cases["model"] == "force").to_numpy() & (cases["motion"] == "prescribed").to_numpy()
     if solver.get("dt"):
         steps = travel / (v0 * float(solver["dt"]))

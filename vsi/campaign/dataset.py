@@ -77,8 +77,8 @@ def collect(batch_cases: list[str], batch_spans: list[str], batch_histories: lis
     if parts:
         u = {**u, **_span_units(parts[0])}
     keys = [PARTITION_KEY, *[k for k in config["sweep"] if k != PARTITION_KEY]]
-    if "train" in cases.columns:  # a train campaign: which train, at which speed
-        keys += [k for k in ("train", "speed_kmh") if k not in keys]
+    if "train" in cases.columns:  # a train campaign: which train, at which speed, which seed
+        keys += [k for k in ("train", "speed_kmh", "seed") if k not in keys and k in cases]
     out = Path(out_histories)
     tmp = _new_dir(out)
     try:

@@ -2,7 +2,9 @@
 envelope over trains, the acceleration limit) and the paired differences of the interaction.
 
 Axes other than ``train``, the speed and (for the paired figure) the compared axis are held at
-their reference value, the middle entry of their list (``vsi.campaign.cases.reference``).
+their reference value, the middle entry of their list (``vsi.campaign.cases.reference``). On a
+campaign with a track profile they draw the smooth-track cases, those of the verdict (none
+without ``smooth_reference``: then they are not drawn).
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import verdict
+from . import profiles, verdict
 from .cases import reference
 
 TITLES = {
@@ -30,7 +32,9 @@ ENVELOPES = {"deck_acceleration": ("max_deck_acceleration", 1.0,
 def names(config: dict) -> tuple[str, ...]:
     """The deck figures of a train campaign: the paired one only where ``model`` or ``motion``
     is swept over two values or more, the train's energy only where some cases run in free
-    motion."""
+    motion; none where a track profile has no smooth reference."""
+    if not profiles.has_smooth_cases(config):
+        return ()
     motions = set(config["sweep"].get("motion", [config["motion"]]))
     return tuple(n for n in TITLES if (n != "interaction" or verdict.paired_axes(config))
                  and (n != "train_energy" or "free" in motions))
@@ -49,7 +53,7 @@ def draw_train_energy(axs, cases: pd.DataFrame, config: dict) -> None:
     motion). Right: for each train at the speed where it loses the most, its lost kinetic
     energy split by the ledger into the deck's damping, the impacts at the changes of span,
     the energy left in the structure and the suspensions' dampers (MJ, stacked)."""
-    sub = held(cases, config, ["train", "entry_speed"])
+    sub = held(profiles.smooth(cases), config, ["train", "entry_speed"])
     if "motion" in sub.columns:
         sub = sub[sub["motion"] == "free"]
     left, right = axs
@@ -79,10 +83,11 @@ def draw_train_energy(axs, cases: pd.DataFrame, config: dict) -> None:
 
 
 def held(cases: pd.DataFrame, config: dict, free: list[str]) -> pd.DataFrame:
-    """Exited cases with every swept axis but ``free`` at its reference value."""
+    """Exited cases with every swept axis but ``free`` at its reference value (not the seed:
+    a smooth-track case has none)."""
     keep = (cases["status"] == "exited").to_numpy().copy()
     for k, v in reference(config).items():
-        if k not in free and k in cases.columns and k != "train":
+        if k not in free and k in cases.columns and k not in ("train", "seed"):
             keep &= (cases[k] == v).to_numpy()
     return cases[keep]
 
@@ -102,7 +107,7 @@ def envelope(sub: pd.DataFrame, column: str) -> tuple[np.ndarray, np.ndarray]:
 
 def draw_envelope(ax, cases: pd.DataFrame, config: dict, name: str) -> None:
     column, scale, ylabel = ENVELOPES[name]
-    sub = held(cases, config, ["train", "entry_speed"])
+    sub = held(profiles.smooth(cases), config, ["train", "entry_speed"])
     sub = sub[np.isfinite(sub[column])]
     for train, g in sub.groupby("train", sort=False):
         g = g.sort_values("speed_kmh")
@@ -129,7 +134,8 @@ def draw_interaction(axs, cases: pd.DataFrame, config: dict) -> None:
         for axis in verdict.paired_axes(config):
             ref = verdict.reference_value(config, axis)
             free = ["train", "entry_speed", *verdict.paired_axes(config)]
-            pairs = verdict.paired_differences(held(cases, config, free), config, axis)
+            pairs = verdict.paired_differences(held(profiles.smooth(cases), config, free),
+                                               config, axis)
             for (train, value), g in pairs.groupby(["train", axis], sort=False):
                 g = g.sort_values("speed_kmh")
                 ax.plot(g["speed_kmh"], g[col], lw=1.0, marker="o", ms=2,

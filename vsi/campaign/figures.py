@@ -12,7 +12,7 @@ import os
 import numpy as np
 import pandas as pd
 
-from . import deck_figures, maps
+from . import deck_figures, maps, profile_figures
 from .cases import reference
 from .numbers import label
 
@@ -28,6 +28,7 @@ TITLES = {
     "energy_balance": "Where the vehicle's kinetic energy went, case by case",
     "accuracy_map": "Accuracy of prescribed motion: each case against its free twin",
     **deck_figures.TITLES,
+    **profile_figures.TITLES,
 }
 #: The figures of a train campaign besides the deck's (the others draw one vehicle).
 TRAIN_FIGURES = ("energy_residual",)
@@ -39,10 +40,10 @@ def names(config: dict) -> tuple[str, ...]:
     """The figures of a campaign: every one of ``TITLES``, but the accuracy map only where
     ``motion`` is swept over both motions."""
     if config.get("train") is not None:
-        return (*deck_figures.names(config), *TRAIN_FIGURES)
+        return (*deck_figures.names(config), *profile_figures.names(config), *TRAIN_FIGURES)
     both = set(config["sweep"].get("motion", [])) == {"free", "prescribed"}
     return tuple(n for n in TITLES if (n != "accuracy_map" or both)
-                 and n not in deck_figures.TITLES)
+                 and n not in deck_figures.TITLES and n not in profile_figures.TITLES)
 
 
 def pyplot():
@@ -272,6 +273,8 @@ def _draw_train_figures(plt, cases, outputs, config) -> None:
         fig.suptitle(TITLES[name], fontsize=10)
         if name in deck_figures.ENVELOPES:
             deck_figures.draw_envelope(axs[0][0], cases, config, name)
+        elif name in profile_figures.BANDS:
+            profile_figures.draw_band(axs[0][0], cases, config, name)
         elif name == "train_energy":
             deck_figures.draw_train_energy(axs[0], cases, config)
         elif wide:

@@ -29,12 +29,15 @@ def collect_job(batch_cases: list[str], batch_spans: list[str], batch_histories:
     """The batch parts into ``cases.parquet``, ``spans.parquet``, ``blocks.parquet`` (where
     the outputs name it) and ``histories/``."""
     from .dataset import collect
+    from .profiles import metadata
 
     outputs, start = _named(outputs), time.perf_counter()
+    extra = {"config_hash": config_hash, "campaign": config["campaign"],
+             "config": json.dumps(config, sort_keys=True)}
+    if metadata(config) is not None:  # the track profile's terms; the seeds are per row
+        extra["irregularity"] = metadata(config)
     collect(list(batch_cases), list(batch_spans), list(batch_histories), outputs["cases"],
-            outputs["spans"], outputs["histories"], config,
-            extra={"config_hash": config_hash, "campaign": config["campaign"],
-                   "config": json.dumps(config, sort_keys=True)},
+            outputs["spans"], outputs["histories"], config, extra=extra,
             batch_blocks=list(batch_blocks), out_blocks=outputs.get("blocks"))
     _log(log, f"collected {len(batch_cases)} batches in {time.perf_counter() - start:.2f} s")
 

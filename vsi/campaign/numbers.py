@@ -12,6 +12,8 @@ INPUT_UNITS = {
     # train campaigns
     "speed_kmh": "km/h", "resonance_order": "1", "n_axles": "1", "train_length": "m",
     "damping_f2": "Hz",
+    # track irregularities (the irregularity column is JSON text, without a unit)
+    "seed": "1",
 }
 
 

@@ -12,9 +12,11 @@ import numpy as np
 import pandas as pd
 
 from ..io import write_text_atomic
+from . import profiles
 from .figures import TITLES
 from .maps import ACCURACY, accuracy_table
 from .numbers import number, with_unit
+from .profile_figures import seed_counts
 from .verdict import (bridge_axes, limit, paired_axes, paired_differences, reference_value,
                       resonance_table, verdict_table)
 
@@ -92,6 +94,8 @@ def write_report(cases_path: str, figure_paths: list[str], out_path: str, config
     ]
     if "train" in cases.columns and spans_path is not None:
         parts.append(verdict_section(cases, pd.read_parquet(spans_path), config))
+    if profiles.has_profile(config):
+        parts.append(profile_section(cases, config))
     for path in figure_paths:
         name = Path(path).stem
         if name == "accuracy_map":
@@ -119,7 +123,20 @@ def _cells(values, tag="td") -> str:
 
 def verdict_section(cases: pd.DataFrame, spans: pd.DataFrame, config: dict) -> str:
     """The verdict table (per span and bridge-axes combination), the resonance speeds and
-    the paired comparison's summary, as HTML."""
+    the paired comparison's summary, as HTML; of the smooth-track cases only."""
+    judged, note = profiles.smooth(cases), ""
+    if profiles.has_profile(config) and not len(judged):
+        return ('<h2 id="verdict">Verdict: no smooth-track case to judge</h2><p>EN 1991-2 '
+                "§6.4.6 defines the check on a smooth track, and every one of the "
+                f"{len(cases)} cases of this campaign rides a track profile: "
+                "<code>smooth_reference: true</code> adds a smooth-track case to every "
+                "combination of the other axes. The cases on the profile are in the section "
+                '<a href="#irregularity">Track irregularity</a>.</p>')
+    if profiles.has_profile(config):
+        note = (f"<p>Judged on the {len(judged)} smooth-track cases only, as EN 1991-2 "
+                f"defines the check; the {len(cases) - len(judged)} cases on the track "
+                'profile are not judged (<a href="#irregularity">Track irregularity</a>).'
+                "</p>")
     table = verdict_table(cases, spans, config)
     axes = bridge_axes(config)
     head = [*axes, "span", "max deck acceleration (m/s²)", "at train", "at speed (km/h)",
@@ -150,7 +167,7 @@ def verdict_section(cases: pd.DataFrame, spans: pd.DataFrame, config: dict) -> s
            f"(<code>track: {html.escape(config['track'])}</code>); the largest dynamic factor "
            "<code>1 + φ'dyn</code> (<code>daf_midspan</code>) and midspan deflection. A "
            "verdict is <code>incomplete</code> where the limit is not crossed but a case did "
-           "not finish.</p>",
+           "not finish.</p>", note,
            f'<table id="verdict-table"><thead><tr>{_cells(head, "th")}</tr></thead>'
            f"<tbody>{''.join(rows)}</tbody></table>",
            '<h3 id="resonance-speeds">Resonance speeds</h3><p><code>v_i = f1 D / i</code> '
@@ -173,6 +190,37 @@ def verdict_section(cases: pd.DataFrame, spans: pd.DataFrame, config: dict) -> s
                        f"<code>{html.escape(axis)} = {html.escape(str(d[axis]))}</code>); "
                        "the verdict table gives the verdict of each.</p>")
     return "\n".join(out)
+
+
+def profile_section(cases: pd.DataFrame, config: dict) -> str:
+    """What the campaign's track profile is, the seeds its statistics rest on and why the
+    verdict leaves it out, as HTML."""
+    on = profiles.on_profile(cases)
+    terms = "".join(
+        f"<li><code>{html.escape(t['kind'])}</code>: " + (", ".join(
+            f"<code>{html.escape(k)}</code> = {html.escape(str(v))}" for k, v in t.items()
+            if k != "kind") or "no arguments") + "</li>"
+        for t in profiles.terms(config["irregularity"]))
+    seeds = sorted(set(on["seed"])) if len(on) else []
+    seeds = [x for x in seeds if x != profiles.NO_SEED]
+    lo, hi = seed_counts(cases, config, "max_deck_acceleration")
+    rests = f"{lo}" if lo == hi else f"{lo} to {hi} (cases that did not finish are left out)"
+    approach = float((config.get("solver") or {}).get("approach_length") or 0.0)
+    sum_ = isinstance(config["irregularity"], list)
+    return ('<h2 id="irregularity">Track irregularity</h2>'
+            f"<p>The track profile{', the sum of' if sum_ else ''}:</p><ul>{terms}</ul>"
+            f"<p>{len(on)} cases ride it"
+            + (f", with {len(seeds)} seeds of its random phases ({number(seeds[0])} to "
+               f"{number(seeds[-1])}; column <code>seed</code> of "
+               "<code>cases.parquet</code>)" if seeds else "")
+            + f", {len(cases) - len(on)} the smooth track; every block rides the profile "
+            f"from {number(approach)} m before the first span (<code>solver.approach_length"
+            "</code>). The figures on the profile show, per train and speed, the mean and the "
+            "95th percentile over the seeds of the largest deck acceleration, contact-force "
+            "ratio and sprung-mass acceleration (the 5th percentile of the smallest "
+            "contact-force ratio), the smooth track dashed; every point of the deck "
+            f"acceleration rests on {rests} seeds. The EN 1991-2 verdict is of the "
+            "smooth-track cases only, as the standard defines the check.</p>")
 
 
 def _accuracy_section(cases: pd.DataFrame) -> str:
@@ -200,6 +248,11 @@ def _table(cases: pd.DataFrame, f: pd.DataFrame, config: dict) -> str:
         else []
     cols = ["case_id", *twin, *axes, "status", "exit_speed", "velocity_drop_pct", "daf",
             "energy_to_structure", "energy_fraction", "energy_residual", "wall_time_s"]
+    if "irregularity" in cases.columns:  # the track of each case: smooth, or the profile
+        kinds = "+".join(t["kind"] for t in profiles.terms(config["irregularity"]))
+        cases = cases.assign(track=np.where(cases["irregularity"] == profiles.SMOOTH,
+                                            "smooth", kinds))
+        axes = [*axes, "track", *(["seed"] if "seed" not in axes else [])]
     if "train" in cases.columns:
         axes = [a for a in axes if a != "train"]
         cols = ["case_id", *twin, "train", "speed_kmh", *axes, "status",
@@ -213,7 +266,7 @@ def _table(cases: pd.DataFrame, f: pd.DataFrame, config: dict) -> str:
     for i, case in cases.iterrows():
         flagged = bool(f.loc[i].any())
         cells = "".join(f'<td class="text">{_fmt(case[c])}</td>'
-                        if c in ("case_id", "twin_case_id", "status", "train")
+                        if c in ("case_id", "twin_case_id", "status", "train", "track")
                         else f"<td>{_fmt(case[c])}</td>" for c in cols)
         cells += "".join(f"<td>{'yes' if f.loc[i, k] else ''}</td>" for k in flag_names)
         cells += f'<td class="message">{html.escape(str(case["message"]))}</td>'

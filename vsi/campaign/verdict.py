@@ -2,14 +2,20 @@
 guideway and per combination of the other swept axes (the ``bridge`` axes: everything but
 ``train`` and the speed), the largest deck acceleration against the limit of the track form,
 at which train and speed; the largest ``1 + phi'_dyn`` (``daf_midspan``) and deflection; and
-the interaction's effect where ``model`` or ``motion`` is swept (paired differences)."""
+the interaction's effect where ``model`` or ``motion`` is swept (paired differences).
+
+EN 1991-2 defines the check on a smooth track: on a campaign with a track profile the verdict
+and its paired differences are of the smooth-track cases only (``smooth_reference``); the
+seed is the track's, not a bridge axis."""
 
 from __future__ import annotations
 
 import pandas as pd
 
+from .profiles import smooth
+
 #: Sweep axes that are not ``bridge`` axes.
-SPEED_TRAIN_AXES = ("train", "entry_speed")
+SPEED_TRAIN_AXES = ("train", "entry_speed", "seed")
 #: The reference of a paired comparison: moving forces, prescribed motion.
 REFERENCE = {"model": "force", "motion": "prescribed"}
 
@@ -42,6 +48,7 @@ def verdict_table(cases: pd.DataFrame, spans: pd.DataFrame, config: dict) -> pd.
     axes = bridge_axes(config)
     lim = limit(config)
     rows = []
+    cases = smooth(cases)
     ok_ids = set(cases.loc[cases["status"] == "exited", "case_id"])
     joined = _span_rows(cases, spans)
     for key, group_cases in (cases.groupby(axes, sort=False) if axes else [((), cases)]):
@@ -106,7 +113,8 @@ def paired_differences(cases: pd.DataFrame, config: dict, axis: str) -> pd.DataF
     ref = reference_value(config, axis)
     others = [k for k in config["sweep"] if k not in (axis, "entry_speed")]
     key = [*others, "speed_kmh"]
-    ok = cases[cases["status"] == "exited"]
+    ok = smooth(cases)
+    ok = ok[ok["status"] == "exited"]
     base = ok[ok[axis] == ref][[*key, "max_deck_acceleration", "daf_midspan"]]
     base = base.rename(columns={"max_deck_acceleration": "ref_acceleration",
                                 "daf_midspan": "ref_daf"})

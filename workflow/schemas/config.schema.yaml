@@ -67,6 +67,24 @@ properties:
       of the case's guideway, D the coach length) inside the range. Trains given as a CSV
       axle list or a list of blocks have no coach length and get none.
     default: false
+  irregularity:
+    type: [object, array, "null"]
+    minItems: 1
+    items: {type: object, $ref: "#/$defs/irregularity_term"}
+    allOf: [{$ref: "#/$defs/irregularity_term"}]
+    description: >
+      Train campaigns: a track profile under every block (vsi.Irregularity), on the rigid
+      approach and the spans alike: one term, a mapping with kind and the arguments of the
+      constructor of that kind (harmonic, bump, dipped_joints, psd, csv), or a list of terms,
+      summed. A psd term's seed is its seed key (default 0) or, with sweep.seed, the case's.
+      null: a smooth track.
+    default: null
+  smooth_reference:
+    type: boolean
+    description: >
+      With irregularity: add one smooth-track case to every combination of the other axes
+      (seed -1, irregularity empty), the cases the EN 1991-2 verdict judges.
+    default: false
   track:
     type: string
     enum: [ballasted, direct_fastened]
@@ -214,6 +232,20 @@ properties:
       mass_per_length: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/properties/guideway/properties/mass_per_length"}, description: Masses per length (kg/m).}
       damping_ratio: {type: array, minItems: 1, uniqueItems: true, items: {type: number, minimum: 0, exclusiveMaximum: 1}, description: Damping ratios.}
       train: {type: array, minItems: 1, items: {$ref: "#/properties/train"}, description: "Trains (train campaigns), each as train is given, e.g. [HSLM-A1, HSLM-A2]."}
+      seed:
+        type: [array, object]
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        additionalProperties: false
+        required: [count]
+        properties:
+          count: {type: integer, minimum: 1, maximum: 100000, description: Number of seeds.}
+          first: {type: integer, minimum: 0, default: 0, description: The first seed.}
+        description: >
+          Seeds of the psd irregularity's random phases (train campaigns with a psd term): a
+          list of distinct integers >= 0, or {count, first}, the seeds first, first + 1, ...,
+          first + count - 1.
   batch_size:
     type: integer
     minimum: 1
@@ -261,3 +293,67 @@ properties:
       case_id values drawn in the time-history figures; empty picks up to six cases
       automatically (every entry speed at the largest span count, other axes at their middle value).
     default: []
+$defs:
+  irregularity_term:
+    # keywords of a mapping only: the list form of irregularity passes them by
+    required: [kind]
+    properties:
+      kind:
+        type: string
+        enum: [harmonic, bump, dipped_joints, psd, csv]
+        description: >
+          The constructor of vsi.Irregularity: harmonic (amplitude, wavelength, phase), bump
+          (height, length, start), dipped_joints (depth, length; a chain of simply supported
+          spans), psd (from_psd: spectrum, track_class, wavelengths, length, seed), csv
+          (from_csv: path).
+    allOf:
+      - if: {type: object, required: [kind], properties: {kind: {const: harmonic}}}
+        then:
+          additionalProperties: false
+          required: [amplitude, wavelength]
+          properties:
+            kind: {description: harmonic}
+            amplitude: {type: number, description: "Amplitude (m): the profile is amplitude cos(2 pi s / wavelength + phase)."}
+            wavelength: {type: number, exclusiveMinimum: 0, description: Wavelength (m).}
+            phase: {type: number, default: 0.0, description: Phase (rad).}
+      - if: {type: object, required: [kind], properties: {kind: {const: bump}}}
+        then:
+          additionalProperties: false
+          required: [height, length, start]
+          properties:
+            kind: {description: bump}
+            height: {type: number, description: "Height of the bump (m); negative: a dip."}
+            length: {type: number, exclusiveMinimum: 0, description: Length of the bump along the guideway (m).}
+            start: {type: number, description: Where it starts (m from the start of the first span).}
+      - if: {type: object, required: [kind], properties: {kind: {const: dipped_joints}}}
+        then:
+          additionalProperties: false
+          required: [depth, length]
+          properties:
+            kind: {description: dipped_joints}
+            depth: {type: number, description: Depth of the dip at every joint between spans (m).}
+            length: {type: number, exclusiveMinimum: 0, description: Length of each dip (m).}
+      - if: {type: object, required: [kind], properties: {kind: {const: psd}}}
+        then:
+          additionalProperties: false
+          required: [spectrum]
+          properties:
+            kind: {description: psd}
+            spectrum: {type: string, enum: [fra, german_low, german_high], description: "The spectrum: fra (track classes 1 ... 6), german_low, german_high."}
+            track_class: {type: [integer, "null"], minimum: 1, maximum: 6, default: null, description: The FRA track class.}
+            wavelengths:
+              type: array
+              minItems: 2
+              maxItems: 2
+              items: {type: number, exclusiveMinimum: 0}
+              default: [1.0, 80.0]
+              description: Shortest and longest wavelength of the profile (m).
+            length: {type: number, exclusiveMinimum: 0, description: "Length of the profile (m); default vsi.Irregularity.from_psd's."}
+            seed: {type: integer, minimum: 0, default: 0, description: Seed of the random phases; not with sweep.seed.}
+      - if: {type: object, required: [kind], properties: {kind: {const: csv}}}
+        then:
+          additionalProperties: false
+          required: [path]
+          properties:
+            kind: {description: csv}
+            path: {type: string, description: "A CSV profile (vsi.Irregularity.from_csv), relative to the folder the workflow runs in."}
