@@ -316,3 +316,93 @@ def test_the_cost_model_counts_the_approach():
     per_step = TRAIN_STEP_S + DOF_S * 83
     added = 100.0 * 40 * f_c / cases["entry_speed"].to_numpy() * per_step
     assert more - base == pytest.approx(added, rel=1e-4)
+
+
+# --- a small campaign through the real snakemake ---
+
+#: Two bogies of sprung magnets over the 20 m deck on three FRA class 5 profiles and the smooth
+#: track, at two speeds, with a run-in of 20 m: 8 cases of a few thousand steps each.
+ROUGH = {
+    "campaign": "rough",
+    "motion": "free",
+    "train": {"blocks": [{"position": 0.0}, {"position": 2.5}, {"position": 15.0},
+                         {"position": 17.5}],
+              "model": "magnet_c", "mass": 2000.0, "force_y": -20.0e3,
+              "suspension": {"mass": 8000.0, "stiffness": 1.2e6, "damping": 2.0e4,
+                             "force_y": -78.5e3}},
+    "track": "ballasted",
+    "guideway": TRAINS["guideway"],
+    "speeds_kmh": {"start": 200.0, "stop": 300.0, "step": 100.0},
+    "irregularity": {"kind": "psd", "spectrum": "fra", "track_class": 5,
+                     "wavelengths": [2.0, 80.0]},
+    "smooth_reference": True,
+    "sweep": {"seed": {"count": 3}},
+    "solver": {"approach_length": 20.0},
+    "batch_size": 4,
+    "history_points_per_span": 20,
+}
+KERNEL = pytest.mark.skipif(
+    not GUIDEWAY_PROFILES or "approach_length" not in vsi.SolverOptions.__dataclass_fields__,
+    reason="the kernel's Guideway.irregularity and approach_length are not in this vsi")
+
+
+@pytest.fixture(scope="module")
+def rough():
+    from workflow_support import run_campaign
+
+    return run_campaign("rough", ROUGH) / "results" / "rough"
+
+
+@KERNEL
+@pytest.mark.workflow
+def test_a_profile_campaign_runs_each_seed_as_a_single_simulate_would(rough):
+    import pyarrow.parquet as pq
+
+    from vsi.trains import train_from_spec
+
+    cases = pd.read_parquet(rough / "cases.parquet")
+    assert len(cases) == 8 and (cases["status"] == "exited").all()
+    assert list(cases["seed"]) == [-1, -1, 0, 0, 1, 1, 2, 2]
+    g = vsi.Guideway(spans=[20.0], EI=1.5563e10, EA=1.0e10, mass_per_length=15000.0,
+                     layout="simply_supported", damping_ratio=0.01)
+    train = train_from_spec(ROUGH["train"])
+    for seed in (-1, 1):
+        case = cases[(cases["seed"] == seed) & (cases["speed_kmh"] == 300.0)].iloc[0]
+        profile = None if seed < 0 else vsi.Irregularity.from_psd(
+            "fra", seed=seed, track_class=5, wavelengths=(2.0, 80.0))
+        r = vsi.simulate(vsi.Guideway(**{**{f: getattr(g, f) for f in (
+            "spans", "EI", "EA", "mass_per_length", "layout", "damping_ratio")},
+            "irregularity": profile}), train, 300 / 3.6, "free", approach_length=20.0)
+        assert case["irregularity"] == r.summary["irregularity"]
+        for col in ("max_deck_acceleration", "max_contact_force_ratio",
+                    "min_contact_force_ratio"):
+            assert case[col] == pytest.approx(r.summary[col], rel=1e-12, abs=1e-15), col
+        assert case["max_sprung_acceleration"] == pytest.approx(
+            r.blocks["max_sprung_acceleration"].max(), rel=1e-12)
+    # the profile is felt: every seed's sprung masses move otherwise than on the smooth track
+    smooth = cases[cases["seed"] < 0].set_index("speed_kmh")["max_sprung_acceleration"]
+    for _, case in cases[cases["seed"] >= 0].iterrows():
+        assert abs(case["max_sprung_acceleration"] / smooth[case["speed_kmh"]] - 1) > 1e-3
+    meta = json.loads(pq.read_schema(rough / "spans.parquet").metadata[b"vsi"])
+    assert meta["irregularity"]["terms"][0]["arguments"]["spectrum"] == "fra"
+    assert meta["irregularity"]["approach_length"] == 20.0
+    hist = pd.read_parquet(rough / "histories")
+    assert set(hist["seed"]) == {-1, 0, 1, 2}
+
+
+@KERNEL
+@pytest.mark.workflow
+def test_the_profile_campaign_s_report_judges_the_smooth_track_and_bands_the_seeds(rough):
+    from test_railway_campaign import table
+
+    text = (rough / "report.html").read_text()
+    cases = pd.read_parquet(rough / "cases.parquet")
+    (row,) = table(rough / "report.html", "verdict-table")
+    smooth = cases[cases["seed"] < 0]
+    assert float(row["max deck acceleration (m/s²)"]) == pytest.approx(
+        smooth["max_deck_acceleration"].max(), rel=5e-4)
+    assert "Judged on the 2 smooth-track cases only" in text
+    assert "with 3 seeds of its random phases (0 to 2" in text
+    for name in ("profile_deck_acceleration", "profile_contact_force",
+                 "profile_sprung_acceleration", "deck_acceleration"):
+        assert f'id="fig-{name}"' in text

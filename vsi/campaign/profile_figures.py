@@ -122,7 +122,7 @@ def draw_band(ax, cases: pd.DataFrame, config: dict, name: str) -> None:
     ax.set(xlabel="speed (km/h)", ylabel=ylabel)
     if counts:
         lo, hi = min(counts), max(counts)
-        ax.set_title(f"{lo} seeds per point" if lo == hi else
+        ax.set_title(f"{lo} seed{'s' * (lo != 1)} per point" if lo == hi else
                      f"{lo} to {hi} seeds per point", fontsize=9)
         ax.legend(fontsize=6, ncol=2)
     else:

@@ -204,7 +204,8 @@ def profile_section(cases: pd.DataFrame, config: dict) -> str:
     seeds = sorted(set(on["seed"])) if len(on) else []
     seeds = [x for x in seeds if x != profiles.NO_SEED]
     lo, hi = seed_counts(cases, config, "max_deck_acceleration")
-    rests = f"{lo}" if lo == hi else f"{lo} to {hi} (cases that did not finish are left out)"
+    rests = f"{lo} seed{'s' * (lo != 1)}" if lo == hi else (
+        f"{lo} to {hi} seeds (cases that did not finish are left out)")
     approach = float((config.get("solver") or {}).get("approach_length") or 0.0)
     sum_ = isinstance(config["irregularity"], list)
     return ('<h2 id="irregularity">Track irregularity</h2>'
@@ -213,13 +214,14 @@ def profile_section(cases: pd.DataFrame, config: dict) -> str:
             + (f", with {len(seeds)} seeds of its random phases ({number(seeds[0])} to "
                f"{number(seeds[-1])}; column <code>seed</code> of "
                "<code>cases.parquet</code>)" if seeds else "")
-            + f", {len(cases) - len(on)} the smooth track; every block rides the profile "
-            f"from {number(approach)} m before the first span (<code>solver.approach_length"
-            "</code>). The figures on the profile show, per train and speed, the mean and the "
+            + f", {len(cases) - len(on)} the smooth track. The train starts with its first "
+            f"block {number(approach)} m before the first span (<code>solver.approach_length"
+            "</code>), and every block rides the profile, on the approach as on the spans. "
+            "The figures on the profile show, per train and speed, the mean and the "
             "95th percentile over the seeds of the largest deck acceleration, contact-force "
             "ratio and sprung-mass acceleration (the 5th percentile of the smallest "
             "contact-force ratio), the smooth track dashed; every point of the deck "
-            f"acceleration rests on {rests} seeds. The EN 1991-2 verdict is of the "
+            f"acceleration rests on {rests}. The EN 1991-2 verdict is of the "
             "smooth-track cases only, as the standard defines the check.</p>")
 
 
