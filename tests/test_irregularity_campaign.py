@@ -26,8 +26,10 @@ SCHEMA = cc.load_schema(PROJECT / "workflow" / "schemas" / "config.schema.yaml")
 PSD = {"kind": "psd", "spectrum": "fra", "track_class": 5, "wavelengths": [1.0, 80.0]}
 HARMONIC = {"kind": "harmonic", "amplitude": 0.002, "wavelength": 20.0}
 SPEEDS = [150.0, 175.0, 200.0]  # TRAINS' speeds_kmh, without resonances
-#: can a case with a profile be built (the kernel's Guideway.irregularity)?
-GUIDEWAY_PROFILES = "irregularity" in vsi.Guideway.__dataclass_fields__
+#: can a case with a profile be built and run (the kernel's Guideway.irregularity and
+#: approach_length)?
+KERNEL_READY = ("irregularity" in vsi.Guideway.__dataclass_fields__
+                and "approach_length" in vsi.SolverOptions.__dataclass_fields__)
 
 
 def config(**changes) -> dict:
@@ -318,6 +320,23 @@ def test_the_cost_model_counts_the_approach():
     assert more - base == pytest.approx(added, rel=1e-4)
 
 
+def test_the_shipped_irregularity_campaign_has_20_seeds_and_a_smooth_case_at_4_speeds():
+    base = yaml.safe_load((PROJECT / "config" / "config.yaml").read_text())
+    user = yaml.safe_load((PROJECT / "config" / "irregularity.yaml").read_text())
+    merged = {**base, **user, "guideway": {**base["guideway"], **user["guideway"]}}
+    cfg = cc.validate(merged, SCHEMA, check_cases=KERNEL_READY)
+    cases = case_table(cfg)
+    # 200, 300, 400 km/h and HSLM-A1's f1 D = 4 Hz x 18 m = 72 m/s = 259.2 km/h
+    speeds = [200.0, 259.2, 300.0, 400.0]
+    assert len(cases) == 4 * 21 and cases["speed_kmh"].tolist()[:4] == pytest.approx(speeds,
+                                                                                    rel=1e-5)
+    assert cases["seed"].tolist() == [s for s in range(-1, 20) for _ in speeds]
+    assert cfg["solver"]["approach_length"] == 100.0 and cfg["motion"] == "free"
+    # HSLM-A1's load: 2 t of magnet and 15.329 t sprung an axle, P / g = 170 kN / 9.81
+    train = json.loads(cases["train_spec"].iloc[0])
+    assert train["mass"] + train["suspension"]["mass"] == pytest.approx(170e3 / 9.81, rel=1e-4)
+
+
 # --- a small campaign through the real snakemake ---
 
 #: Two bogies of sprung magnets over the 20 m deck on three FRA class 5 profiles and the smooth
@@ -342,7 +361,7 @@ ROUGH = {
     "history_points_per_span": 20,
 }
 KERNEL = pytest.mark.skipif(
-    not GUIDEWAY_PROFILES or "approach_length" not in vsi.SolverOptions.__dataclass_fields__,
+    not KERNEL_READY,
     reason="the kernel's Guideway.irregularity and approach_length are not in this vsi")
 
 
