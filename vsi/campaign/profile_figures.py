@@ -20,11 +20,11 @@ from . import profiles, verdict
 from .deck_figures import held
 
 TITLES = {
-    "profile_deck_acceleration": "Deck acceleration on the track profile: mean and 95th "
+    "profile_deck_acceleration": "Deck acceleration on the profile: mean and 95th "
                                  "percentile over the seeds",
-    "profile_contact_force": "Contact-force ratio on the track profile: mean and 95 % bounds "
+    "profile_contact_force": "Contact-force ratio on the profile: mean and 95 % bounds "
                              "over the seeds",
-    "profile_sprung_acceleration": "Sprung-mass acceleration on the track profile: mean and "
+    "profile_sprung_acceleration": "Sprung-mass acceleration on the profile: mean and "
                                    "95th percentile over the seeds",
 }
 #: figure: its bands (column, percentile, what it is) and the y label
