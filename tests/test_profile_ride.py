@@ -43,23 +43,34 @@ def test_a_free_block_on_the_rigid_approach_keeps_the_energy_of_its_closed_form(
     assert abs(r.summary["energy_residual"]) < 1e-10
 
 
-def test_a_sprung_block_follows_the_frequency_response_of_its_suspension():
-    # prescribed motion on the rigid approach: the block rides y2 = A cos(w t + phi), and the
-    # sprung mass m on k, c answers with |Z / R| = |k + i c w| / |k - m w^2 + i c w|
-    A, lam, v, La = 0.004, 5.0, 20.0, 80.0
+@pytest.mark.parametrize("ground", ["the rigid approach", "a very stiff guideway"])
+def test_a_sprung_block_follows_the_frequency_response_of_its_suspension(ground):
+    # prescribed motion: the block rides y2 = A cos(w t + phi) (on the approach exactly; on a
+    # continuous guideway of EI = 1e14, u2 under the block is 1e-5 of A), and the sprung mass
+    # m on k, c answers with |Z / R| = |k + i c w| / |k - m w^2 + i c w|
+    A, lam, v = 0.004, 5.0, 20.0
     m, k, zeta = 1000.0, 1.0e6, 0.3
     c = 2.0 * zeta * np.sqrt(k * m)
     w = 2.0 * np.pi * v / lam
     susp = Suspension(mass=m, stiffness=k, damping=c)
     train = Train((Vehicle(model="magnet_c", mass=1000.0, force_y=-1000.0 * G),), (0.0,),
                   suspensions=(susp,))
-    r = vsi.simulate(_deck(profile=Irregularity.harmonic(A, lam, phase=0.7)), train, v,
-                     "prescribed", approach_length=La, t_max=3.0)
+    profile = Irregularity.harmonic(A, lam, phase=0.7)
+    if ground == "the rigid approach":
+        r = vsi.simulate(_deck(profile=profile), train, v, "prescribed", approach_length=80.0,
+                         t_max=3.0)
+        late = (r.history["t"] > 2.0).to_numpy()  # 10 time constants 1 / (zeta w_n) on
+    else:
+        g = Guideway([20.0] * 3, EI=1e14, mass_per_length=15000.0, layout="continuous",
+                     irregularity=profile)
+        r = vsi.simulate(g, train, v, "prescribed", approach_length=60.0)
+        # on the guideway, from 0.5 s after the arrival (5 time constants) to the end
+        late = ((r.history["t"] > 3.5) & (r.history["Y"] < 60.0)).to_numpy()
     h = r.history
-    late = (h["t"] > 2.0).to_numpy()  # 10 time constants 1 / (zeta w_n) after the start
     zdot2 = 2.0 * h["kinetic_sprung"].to_numpy()[late] / m - v**2
     stroke2 = 2.0 * h["spring_energy"].to_numpy()[late] / k  # (z - y2)^2: no static load
     den = abs(k - m * w**2 + 1j * c * w)
+    # the midpoint rule's error at w dt = 0.025 is 5e-5; the guideway's deflection 1e-5
     assert np.sqrt(zdot2.max()) == pytest.approx(w * A * abs(k + 1j * c * w) / den, rel=2e-4)
     assert np.sqrt(stroke2.max()) == pytest.approx(A * m * w**2 / den, rel=2e-4)
 

@@ -208,7 +208,7 @@ def test_the_jacobian_from_the_window_is_the_one_from_banded_solves(layout_name,
         Jm = np.zeros((2 * n_blk + 1, 2 * n_blk + 1))
         Z = np.zeros((2 * n_blk, n))
         _jacobian(DT, 1e12, m, 1, act, bp, bs, Vb, eb, Fb, st, mesh.el_dofs, L, 0, split, n,
-                  Z, S, wel, Jm)
+                  Z, S, wel, Jm, False)
         assert np.all(S[-1] == 0.0)  # the work row left clean
         return Jm[:nu, :nu]
 

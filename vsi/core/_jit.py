@@ -33,7 +33,70 @@ Measured on the train step (``vsi.core.train_step``, ten magnets on a span): abo
 reference-count calls a step before, 170 after (counted with a breakpoint on each).
 """
 
+import functools
+import hashlib
+from pathlib import Path
+
 from numba import njit
+from numba.core import caching
+
+#: The kernels' sources: every module of this folder.
+CORE = Path(__file__).resolve().parent
+
+
+@functools.lru_cache(maxsize=None)
+def _digest(stamps: tuple) -> bytes:
+    """sha256 of the contents of the files of ``stamps`` (``(path, mtime, size)``, sorted by
+    name; the stamps are the memo's key, so that a file changed in a running process is read
+    again)."""
+    h = hashlib.sha256()
+    for path, _, _ in stamps:
+        h.update(Path(path).read_bytes())
+    return h.digest()
+
+
+def sources_stamp() -> bytes:
+    """The source stamp of every kernel of ``vsi.core``: one digest of all its modules."""
+    files = sorted(CORE.glob("*.py"))
+    return _digest(tuple((str(f), f.stat().st_mtime, f.stat().st_size) for f in files))
+
+
+class _CoreSources:
+    """A numba cache locator for the kernels of ``vsi.core`` whose source stamp is that of the
+    whole folder, :func:`sources_stamp`.
+
+    numba stamps a cached kernel with a hash of its own source file only, but a kernel
+    compiles in the functions it calls from other files: after a change to
+    ``train_step.py``, the cached ``integrate_train`` of ``train_integrator.py`` would keep
+    running the old ``train_newton`` (seen here, and what a ``git pull`` into a checkout with
+    a warm cache would do to a user). With one stamp for the folder every kernel is
+    recompiled when any of its modules changes. The stamp is of the files' contents, not their
+    paths or times, so that a copy of the sources (the workflow tests') shares the kernels.
+    """
+
+    def get_source_stamp(self):
+        return sources_stamp()
+
+    @classmethod
+    def from_function(cls, py_func, py_file):
+        if Path(py_file).resolve().parent != CORE:
+            return None
+        return super().from_function(py_func, py_file)
+
+
+class _CoreUserProvided(_CoreSources, caching.UserProvidedCacheLocator):
+    pass
+
+
+class _CoreInTree(_CoreSources, caching.InTreeCacheLocator):
+    pass
+
+
+# numba tries its locators in order: these two first, for this folder's files only
+_LOCATORS = caching.CacheImpl._locator_classes
+for _cls in (_CoreInTree, _CoreUserProvided):
+    if not any(c.__name__ == _cls.__name__ for c in _LOCATORS):
+        _LOCATORS.insert(0, _cls)
 
 jit = njit(cache=True, error_model="numpy", nogil=True)
 jit_inline = njit(cache=True, error_model="numpy", nogil=True, inline="always")

@@ -30,6 +30,16 @@ or one banded solve per unknown where that window does not serve the step. The e
 identity of the midpoint rule holds block by block, so the discrete energy balance closes to
 the Newton tolerance (the suspensions' springs are quadratic, so their midpoint force is
 their exact discrete gradient).
+
+On a track with a profile every block with inertia rides it (formulation note, Sec. 7):
+``y2_k`` gains ``r(S_k)``, ``G_kY`` its secant over the step, on the guideway and off it.
+:func:`ride_predict` evaluates the profile's table under every block at Newton's first
+iterate, once a step, and the later iterates carry it by its Taylor series (:func:`ride_at`).
+Off the guideway ``lam2_k`` is an explicit function of ``dY`` (as a ``magnet_c``'s
+``lam1``) and enters the ``Y`` row alone (:func:`_rigid_ground_row`). Their ``lam2`` and
+``G2Y`` are not kept in ``st`` (no force is recorded off the guideway): the multipliers a
+block brings onto the guideway, Newton's first guess there, are those of a smooth track, so
+that a profile of zero elevation gives a smooth track's numbers bit for bit.
 """
 
 import numpy as np
@@ -73,42 +83,25 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
                  table, el_dofs, X, Z, Sw, wel, act, Jm, piv, du, rng, tot, run):
     """Newton iterations of one step from ``(Y, vY, q)`` and the blocks' state ``st``.
 
-    ``LA``: the banded factor of the step's matrix ``A`` on the DOF block ``[lo, hi)`` (split
-    at ``mid``). ``X``: the structural vectors (rows ``X_*`` of :mod:`vsi.core.layout`; ``M_b
-    qdot`` and ``K q`` given, the others work rows). Work arrays: ``Z`` ``2 n_blocks`` rows
-    (the columns ``A^{-1} cbar_j``), ``Sw`` and ``wel`` the compliance window of
-    :mod:`vsi.core.window` (used where the time loop has set it on for this factor), ``act``
-    (``n_blocks x 3``, int: the unknowns' map of :func:`_unknowns`), ``Jm`` the dense
-    Jacobian (``2 n_blocks + 1`` square), its pivots ``piv`` and ``du`` (``2 n_blocks + 1``:
-    the residuals, then the corrections); ``rng``, ``tot``: the blocks on the guideway and
-    the totals of
-    :mod:`vsi.core.layout` (``T_*``; the blocks on rigid ground enter only through them, so a
-    block on the approach or departure costs nothing). The Jacobian is formed once per step
-    (module docstring).
+    ``LA``: the banded factor of the step's matrix on the DOF block ``[lo, hi)`` (split at
+    ``mid``). ``X``: the structural vectors (rows ``X_*`` of :mod:`vsi.core.layout`; ``M_b
+    qdot`` and ``K q`` given). Work arrays: ``Z`` (``2 n_blocks`` rows: the columns ``A^{-1}
+    cbar_j``), ``Sw``, ``wel`` (the compliance window, :mod:`vsi.core.window`, where the time
+    loop has set it on), ``act`` (:func:`_unknowns`), ``Jm``, ``piv``, ``du`` (the dense
+    Jacobian, its pivots, the residuals then the corrections); ``rng``, ``tot``: the blocks on
+    the guideway and the totals (``T_*``: the blocks on rigid ground enter only through them).
+    On a profile (``run.profiled``, ``prof``; module docstring) :func:`ride_predict` has set
+    the first iterate.
 
     Converged when the last corrections of ``dY`` and of the multipliers are below ``tol``
     times their scales; the state is then evaluated once more, at the corrected values (the
-    ``Y`` row's residual is its stiffness ``2 I_Y / dt^2`` times the correction, which only
-    that evaluation makes small enough for the energy balance). On return ``X[X_DQ]`` holds
-    ``dq``, ``Vb[:, 1]``, ``eb[:, 1]`` and ``Fb[:, 1..3]`` the end of the step,
-    ``st[:, S_L*]`` the multipliers the structure felt and ``st[:, S_G*Y]`` the discrete
-    derivatives. Returns ``(converged, corrections, dY, P)``;
-    ``P`` is the drive force the prescribed motion needs (the ``Y`` row's residual; 0 under
-    free motion).
-
-    On a track with a profile (``run.profiled``; ``prof`` its table, :mod:`vsi.core.profile`)
-    every block with inertia rides it: ``y2_k`` gains ``r(S_k)``, ``G_kY`` its secant over the
-    step, on the guideway and off it, from :func:`ride_predict` at the first iterate (``dY =
-    tot[T_RDY0]``, the stiffness of the blocks off the guideway ``tot[T_RKY]``) and its
-    Taylor series past it (:func:`ride_at`). Off the guideway ``lam2_k`` is an explicit
-    function of ``dY`` (as a ``magnet_c``'s ``lam1``): it enters the ``Y`` row alone. Their
-    ``lam2`` and ``G2Y`` are not kept in ``st`` (no force is recorded off the guideway): the
-    multipliers a block brings onto the guideway, Newton's first guess there, are those of a
-    smooth track, so that a profile of zero elevation gives a smooth track's numbers bit for
-    bit.
+    ``Y`` row's residual is ``2 I_Y / dt^2`` times the correction, which only that evaluation
+    makes small enough for the energy balance). On return ``X[X_DQ]`` holds ``dq``, ``Vb[:,
+    1]``, ``eb[:, 1]``, ``Fb[:, 1..3]`` the end of the step, ``st[:, S_L*]`` the multipliers
+    and ``st[:, S_G*Y]`` the discrete derivatives. Returns ``(converged, corrections, dY,
+    P)``, ``P`` the drive force of prescribed motion (the ``Y`` row's residual).
     """
-    prescribed, ride, n_el, n_blk = run.prescribed, run.profiled, run.n_el, bp.shape[0]
-    p_inv = 1.0 / run.prof_ds
+    prescribed, ride, n_el, p_inv = run.prescribed, run.profiled, run.n_el, 1.0 / run.prof_ds
     tol, max_it = run.newton_tol, run.newton_max_iter
     Y_scale, L_scale, q_scale = run.Y_scale, run.load_scale, run.q_scale
     k2 = 2.0 / dt**2
@@ -127,24 +120,13 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
     P = 0.0
     while True:
         Y1 = Y + dY
-        # on a profile: the iterate past the first (ride_predict), and the Y row's part from
-        # the blocks on rigid ground, which ride it alone
-        d = dY - tot[T_RDY0]
+        d = dY - tot[T_RDY0]  # on a profile: past the first iterate (ride_predict)
         RY_off = 0.0
         if ride:
             if abs(d) * p_inv > TAYLOR:
                 conv = False  # moved too far for the profile's series: halve the step
                 break
-            if abs(dY) >= dY_small:
-                RY_off = (tot[T_RP] + d * (tot[T_RP + 1] + d * (tot[T_RP + 2] + d * (
-                    tot[T_RP + 3] + d * tot[T_RP + 4])))) / dY
-            else:  # the midpoint derivative: block by block
-                for k in range(n_blk):
-                    K = Fb[k, 4, R_K]
-                    if K == 0.0 or k_lo <= k < k_hi:
-                        continue
-                    r1, rs1 = ride_at(Fb, k, d)
-                    RY_off += 0.5 * (st[k, S_RS] + rs1) * (K * r1 - Fb[k, 4, R_B])
+            RY_off = _rigid_ground_row(d, dY, dY_small, tot, Fb, st, k_lo, k_hi)
         # the structure's increment under the current multipliers
         for i in range(lo, hi):
             X[X_RHS, i] = c_v * X[X_MV, i] - X[X_KQ, i]
@@ -162,22 +144,16 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
         kY = kI
         a = 0
         for k in range(k_lo, k_hi):
-            # the fields at the end of the step (Fb[k, 1]) and G_kY of the linear contact
-            # functions: the secant of c_k(S) . q_bar over the step, or its midpoint
-            # derivative (the fields in rows 2 and 3 of Fb) where the step hardly moves
-            # (written out here: as a helper, even a leaf with one exit, it cost 8 % of a
-            # step with ten blocks, benchmarks/ab.py --min)
+            # the fields at the end of the step (Fb[k, 1]) and G_kY: the secant of c_k(S) .
+            # q_bar over the step (written out: as a helper, even a leaf with one exit, it
+            # cost 8 % of a step with ten blocks, benchmarks/ab.py --min), or its midpoint
+            # derivative where the step hardly moves
             if abs(dY) >= dY_small:
                 g1a, g2a, g1b, g2b = end_fields_dots(k, Vb, eb, el_dofs, X, X_Q1, X_QBAR, Fb,
                                                      bp)
                 G1Y, G2Y = 1.0 + (g1b - g1a) / dY, (g2b - g2a) / dY
             else:
-                block_fields(k, 1, Vb, eb, el_dofs, X, X_Q1, Fb, 1)
-                block_fields(k, 0, Vb, eb, el_dofs, X, X_QBAR, Fb, 2)
-                block_fields(k, 1, Vb, eb, el_dofs, X, X_QBAR, Fb, 3)
-                s1a, s2a = slopes(Fb, k, 2, bp)
-                s1b, s2b = slopes(Fb, k, 3, bp)
-                G1Y, G2Y = 0.5 * (s1a + s1b), 0.5 * (s2a + s2b)
+                G1Y, G2Y = _midpoint_slopes(k, Vb, eb, el_dofs, X, Fb, bp)
             r1 = 0.0
             if ride and has_inertia(bp, k):  # the profile's secant (ride_predict)
                 r1, rs1 = ride_at(Fb, k, d)
@@ -223,20 +199,15 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
             if not lu_factor(Jm, nu, piv):
                 conv = False
                 break
-        for j in range(nu):
-            du[j] = -du[j]
-        lu_solve(Jm, nu, piv, du)
-        dYc = 0.0 if prescribed else du[0]
-        big_l = _correction_size(du, act, m, bp, st, dt, tol * L_scale, q_scale)
-        if not (np.isfinite(dYc) and np.isfinite(big_l)):
+        ok, dYc, big_l = _correction(du, nu, Jm, piv, act, m, bp, st, dt, tol * L_scale,
+                                     q_scale, prescribed)
+        if not ok:
             conv = False
             break
-        _correct(du, act, m, st)
         dY += dYc
         it += 1
         conv = abs(dYc) <= tol * Y_scale and big_l <= 1.0
-    # one exit, where every array dies: the step is a leaf (all its helpers inlined), so
-    # its reference counts are pruned (vsi.core._jit)
+    # one exit, where every array dies (vsi.core._jit)
     hold(q, LA, bp, bs, Vb, eb, Fb, st, span_start, h, prof, table, el_dofs, X, Z, Sw, wel, act,
          Jm, piv, du, rng, tot, run)
     return conv, it, dY, P
@@ -320,6 +291,58 @@ def ride_at(Fb, k, d):
     series of :func:`ride_predict`'s row ``Fb[k, 4]``."""
     rs, rss = Fb[k, 4, R_S1], Fb[k, 4, R_SS1]
     return Fb[k, 4, R_1] + d * (rs + 0.5 * d * rss), rs + d * rss
+
+
+@jit
+def _midpoint_slopes(k, Vb, eb, el_dofs, X, Fb, bp):
+    """``(G1Y, G2Y)`` of block ``k`` where the step hardly moves: the midpoint derivative of
+    its contact functions with ``q_bar`` (the fields in rows 2 and 3 of ``Fb``; row 1, the
+    end of the step with ``q1``, too). A leaf."""
+    block_fields(k, 1, Vb, eb, el_dofs, X, X_Q1, Fb, 1)
+    block_fields(k, 0, Vb, eb, el_dofs, X, X_QBAR, Fb, 2)
+    block_fields(k, 1, Vb, eb, el_dofs, X, X_QBAR, Fb, 3)
+    s1a, s2a = slopes(Fb, k, 2, bp)
+    s1b, s2b = slopes(Fb, k, 3, bp)
+    hold(Vb, eb, el_dofs, X, Fb, bp)
+    return 0.5 * (s1a + s1b), 0.5 * (s2a + s2b)
+
+
+@jit
+def _rigid_ground_row(d, dY, dY_small, tot, Fb, st, k_lo, k_hi):
+    """The ``Y`` row's residual from the blocks on rigid ground of a track with a profile at
+    the iterate ``d`` past Newton's first (:func:`ride_predict`): its polynomial, or, where
+    the step hardly moves (the midpoint derivative), the sum block by block. A leaf."""
+    if abs(dY) >= dY_small:
+        RY = (tot[T_RP] + d * (tot[T_RP + 1] + d * (tot[T_RP + 2] + d * (
+            tot[T_RP + 3] + d * tot[T_RP + 4])))) / dY
+    else:
+        RY = 0.0
+        for k in range(Fb.shape[0]):
+            K = Fb[k, 4, R_K]
+            if K == 0.0 or k_lo <= k < k_hi:
+                continue
+            r1, rs1 = ride_at(Fb, k, d)
+            RY += 0.5 * (st[k, S_RS] + rs1) * (K * r1 - Fb[k, 4, R_B])
+    hold(tot, Fb, st)
+    return RY
+
+
+@jit
+def _correction(du, nu, Jm, piv, act, m, bp, st, dt, tol_l, q_scale, prescribed):
+    """Newton's correction from the residuals ``du[:nu]`` and the factored Jacobian ``Jm``
+    (``piv``), the multipliers corrected in ``st`` (:func:`_correct`). Returns ``(ok, dYc,
+    big_l)``: whether it is finite, the correction of ``dY`` (0 prescribed) and the largest
+    of the multipliers' relative to the tolerance (:func:`_correction_size`). A leaf."""
+    for j in range(nu):
+        du[j] = -du[j]
+    lu_solve(Jm, nu, piv, du)
+    dYc = 0.0 if prescribed else du[0]
+    big_l = _correction_size(du, act, m, bp, st, dt, tol_l, q_scale)
+    ok = np.isfinite(dYc) and np.isfinite(big_l)
+    if ok:
+        _correct(du, act, m, st)
+    hold(du, Jm, piv, act, bp, st)
+    return ok, dYc, big_l
 
 
 @jit
