@@ -5,7 +5,6 @@ statistics against numpy on a synthetic frame, the verdict and its figures on th
 track only, the report and the Parquet metadata; and a small campaign through the real
 ``snakemake`` whose cases agree with single runs of ``vsi.simulate``."""
 
-import copy
 import itertools
 import json
 from pathlib import Path
@@ -19,36 +18,23 @@ import vsi
 from vsi.campaign import config as cc
 from vsi.campaign import profile_figures, verdict
 from vsi.campaign.cases import case_table
-from workflow_support import TRAINS
+from workflow_support import assert_refused, TRAINS, train_config
 
 PROJECT = Path(__file__).resolve().parents[1]
 SCHEMA = cc.load_schema(PROJECT / "workflow" / "schemas" / "config.schema.yaml")
 PSD = {"kind": "psd", "spectrum": "fra", "track_class": 5, "wavelengths": [1.0, 80.0]}
 HARMONIC = {"kind": "harmonic", "amplitude": 0.002, "wavelength": 20.0}
 SPEEDS = [150.0, 175.0, 200.0]  # TRAINS' speeds_kmh, without resonances
-#: can a case with a profile be built and run (the kernel's Guideway.irregularity and
-#: approach_length)?
-KERNEL_READY = ("irregularity" in vsi.Guideway.__dataclass_fields__
-                and "approach_length" in vsi.SolverOptions.__dataclass_fields__)
 
 
 def config(**changes) -> dict:
     """The default config with the small train campaign's keys (one train, three speeds, no
     resonance speeds, a sprung magnet train) and ``changes`` (dotted keys)."""
-    base = yaml.safe_load((PROJECT / "config" / "config.yaml").read_text())
-    out = {**base, **copy.deepcopy({k: v for k, v in TRAINS.items() if k != "guideway"})}
-    out["guideway"] = {**base["guideway"], **copy.deepcopy(TRAINS["guideway"])}
-    out.update(resonances=False, sweep={}, motion="free",
-               train={"name": "HSLM-A1", "model": "magnet_c", "mass": 2000.0,
-                      "suspension": {"mass": 15329.0, "stiffness": 1.36e6, "damping": 5.8e4,
-                                     "force_y": 0.0}})
-    for key, value in changes.items():
-        node = out
-        *parents, last = key.split(".")
-        for p in parents:
-            node = node[p]
-        node[last] = value
-    return out
+    return train_config({"resonances": False, "sweep": {}, "motion": "free",
+                         "train": {"name": "HSLM-A1", "model": "magnet_c", "mass": 2000.0,
+                                   "suspension": {"mass": 15329.0, "stiffness": 1.36e6,
+                                                  "damping": 5.8e4, "force_y": 0.0}}},
+                        **changes)
 
 
 BAD = [
@@ -88,11 +74,7 @@ BAD = [
 
 @pytest.mark.parametrize("changes, words", BAD, ids=[str(i) for i in range(len(BAD))])
 def test_bad_irregularity_keys_are_refused_with_a_message_naming_the_key(changes, words):
-    with pytest.raises(cc.ConfigError) as info:
-        cc.validate(config(**changes), SCHEMA)
-    text = str(info.value)
-    missing = [w for w in words if w not in text]
-    assert not missing, f"{missing} not in:\n{text}"
+    assert_refused(config(**changes), SCHEMA, words)
 
 
 def test_the_seed_count_form_is_written_out_and_every_case_stores_its_seed_and_profile():
@@ -324,7 +306,7 @@ def test_the_shipped_irregularity_campaign_has_20_seeds_and_a_smooth_case_at_4_s
     base = yaml.safe_load((PROJECT / "config" / "config.yaml").read_text())
     user = yaml.safe_load((PROJECT / "config" / "irregularity.yaml").read_text())
     merged = {**base, **user, "guideway": {**base["guideway"], **user["guideway"]}}
-    cfg = cc.validate(merged, SCHEMA, check_cases=KERNEL_READY)
+    cfg = cc.validate(merged, SCHEMA, check_cases=True)
     cases = case_table(cfg)
     # 200, 300, 400 km/h and HSLM-A1's f1 D = 4 Hz x 18 m = 72 m/s = 259.2 km/h
     speeds = [200.0, 259.2, 300.0, 400.0]
@@ -360,9 +342,6 @@ ROUGH = {
     "batch_size": 4,
     "history_points_per_span": 20,
 }
-KERNEL = pytest.mark.skipif(
-    not KERNEL_READY,
-    reason="the kernel's Guideway.irregularity and approach_length are not in this vsi")
 
 
 @pytest.fixture(scope="module")
@@ -372,7 +351,6 @@ def rough():
     return run_campaign("rough", ROUGH) / "results" / "rough"
 
 
-@KERNEL
 @pytest.mark.workflow
 def test_a_profile_campaign_runs_each_seed_as_a_single_simulate_would(rough):
     import pyarrow.parquet as pq
@@ -409,7 +387,6 @@ def test_a_profile_campaign_runs_each_seed_as_a_single_simulate_would(rough):
     assert set(hist["seed"]) == {-1, 0, 1, 2}
 
 
-@KERNEL
 @pytest.mark.workflow
 def test_the_profile_campaign_s_report_judges_the_smooth_track_and_bands_the_seeds(rough):
     from test_railway_campaign import table

@@ -3,7 +3,6 @@ key and value, the speeds and resonance speeds against values worked out by hand
 of Table 6.6 in cases.parquet, and a campaign of two trains at three speeds through the real
 ``snakemake`` whose verdict table agrees with the dataset's maxima."""
 
-import copy
 import re
 from html.parser import HTMLParser
 from pathlib import Path
@@ -14,7 +13,7 @@ import yaml
 
 from vsi.campaign import config as cc
 from vsi.campaign.cases import batches, case_table
-from workflow_support import TRAINS, train_campaign
+from workflow_support import assert_refused, train_campaign, train_config
 
 PROJECT = Path(__file__).resolve().parents[1]
 SCHEMA = cc.load_schema(PROJECT / "workflow" / "schemas" / "config.schema.yaml")
@@ -25,16 +24,7 @@ F1 = 4.0
 
 def config(**changes) -> dict:
     """The default config with the train campaign's keys and ``changes`` (dotted keys)."""
-    base = yaml.safe_load((PROJECT / "config" / "config.yaml").read_text())
-    out = {**base, **copy.deepcopy({k: v for k, v in TRAINS.items() if k != "guideway"})}
-    out["guideway"] = {**base["guideway"], **copy.deepcopy(TRAINS["guideway"])}
-    for key, value in changes.items():
-        node = out
-        *parents, last = key.split(".")
-        for p in parents:
-            node = node[p]
-        node[last] = value
-    return out
+    return train_config(**changes)
 
 
 BAD = [
@@ -61,11 +51,7 @@ BAD = [
 
 @pytest.mark.parametrize("changes, words", BAD, ids=[",".join(c) for c, _ in BAD])
 def test_bad_train_keys_are_rejected_with_a_message_naming_the_key(changes, words):
-    with pytest.raises(cc.ConfigError) as info:
-        cc.validate(config(**changes), SCHEMA)
-    text = str(info.value)
-    missing = [w for w in words if w not in text]
-    assert not missing, f"{missing} not in:\n{text}"
+    assert_refused(config(**changes), SCHEMA, words)
 
 
 def test_the_shipped_campaign_is_valid_and_has_the_ten_trains_at_55_speeds_and_resonances():

@@ -223,6 +223,38 @@ def train_campaign() -> Path:
     return run_campaign("trains", TRAINS)
 
 
+def train_config(base_changes: dict | None = None, **changes) -> dict:
+    """The default config (``config/config.yaml``) with :data:`TRAINS`' keys, then
+    ``base_changes`` (whole keys) and ``changes`` (dotted keys, ``guideway.deck=...``): a train
+    campaign's config as the workflow merges it, for the validation tests."""
+    project = Path(__file__).resolve().parents[1]
+    base = yaml.safe_load((project / "config" / "config.yaml").read_text())
+    out = {**base, **copy.deepcopy({k: v for k, v in TRAINS.items() if k != "guideway"})}
+    out["guideway"] = {**base["guideway"], **copy.deepcopy(TRAINS["guideway"])}
+    out.update(copy.deepcopy(base_changes or {}))
+    for key, value in changes.items():
+        node = out
+        *parents, last = key.split(".")
+        for p in parents:
+            node = node[p]
+        node[last] = value
+    return out
+
+
+def assert_refused(config: dict, schema: dict, words) -> None:
+    """``config`` is refused by the campaign's validation with a message holding every one
+    of ``words``."""
+    import pytest
+
+    from vsi.campaign import config as cc
+
+    with pytest.raises(cc.ConfigError) as info:
+        cc.validate(config, schema)
+    text = str(info.value)
+    missing = [w for w in words if w not in text]
+    assert not missing, f"{missing} not in:\n{text}"
+
+
 def tiny(**changes) -> dict:
     out = copy.deepcopy(TINY)
     out.update(changes)
