@@ -38,6 +38,10 @@ def config(**changes) -> dict:
 
 
 BAD = [
+    # a random profile's period shorter than the run (HSLM-A1's 400 m on both sides of the
+    # 20 m deck): refused at validation, as vsi.simulate would refuse every case
+    ({"irregularity": {**PSD, "length": 100.0}},
+     ["irregularity:", "the run needs the profile on", "repeats every 100 m"]),
     ({"irregularity": {**PSD, "kind": "pds"}},
      ["irregularity.kind", "'pds'", "allowed values: harmonic, bump, dipped_joints, psd, csv",
       "did you mean 'psd'"]),

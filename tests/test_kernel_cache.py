@@ -4,7 +4,6 @@ to any of them must recompile it, where numba alone would compare its own file o
 
 from pathlib import Path
 
-import numpy as np
 from numba.core import caching
 
 from vsi.core import _jit, train_integrator, train_step
@@ -49,5 +48,7 @@ def test_other_files_keep_numbas_own_locators(tmp_path):
     exec(compile(f.read_text(), str(f), "exec"), namespace)
     assert _CoreInTree.from_function(namespace["g"], str(f)) is None
     assert Path(train_step.__file__).resolve().parent == CORE
-    assert np.all([c in caching.CacheImpl._locator_classes[:2]
-                   for c in (_jit._CoreInTree, _jit._CoreUserProvided)])
+    # before numba's own, in numba's order: a user's cache folder, the sources' own, the
+    # user-wide one of a folder that cannot be written
+    assert caching.CacheImpl._locator_classes[:3] == [
+        _jit._CoreUserProvided, _jit._CoreInTree, _jit._CoreUserWide]

@@ -169,3 +169,26 @@ def test_a_measured_profile_shorter_than_the_run_is_refused(tmp_path):
     g = _deck(profile=Irregularity.from_csv(path))
     with pytest.raises(ValueError, match="profile"):
         vsi.simulate(g, Vehicle(model="magnet_c", mass=3000.0, force_y=-3e4), 50.0)
+
+
+def test_the_default_step_resolves_the_shortest_wave_of_the_profile():
+    # at least two steps a cell of the profile's table, a 32nd of its shortest wave: 64 steps
+    # a wave, dt = lam / (64 v), where the train's own rule (h / (64 v) on 1.25 m elements)
+    # would give 25 a wave on a 0.5 m wave
+    lam, v = 0.5, 50.0
+    train = Train((Vehicle(model="magnet_c", mass=2000.0, force_y=-1e5),), (0.0,),
+                  suspensions=(Suspension(mass=8000.0, stiffness=1.2e6, damping=2e4,
+                                          force_y=-78.5e3),))
+    g = _deck(2, profile=Irregularity.harmonic(0.0005, lam))
+    r = vsi.simulate(g, train, v)
+    assert r.summary["dt"] == pytest.approx(lam / (64.0 * v), rel=1e-12)
+    assert vsi.simulate(_deck(2), train, v).summary["dt"] == pytest.approx(1.25 / (64 * v))
+    # and on the 1 m wave, the shortest of the spectra's default band (a 50 Hz excitation that
+    # swings the contact force by +-1.1 static loads), the contact force's extremes are
+    # within 1 % of the static load of a run at four times the steps (observed 0.3 and 0.4 %;
+    # 1.3 and 1.5 % at 26 steps a wave)
+    g = _deck(2, profile=Irregularity.harmonic(0.001, 1.0))
+    r = vsi.simulate(g, train, v)
+    fine = vsi.simulate(g, train, v, dt=r.summary["dt"] / 4)
+    for key in ("min_contact_force_ratio", "max_contact_force_ratio"):
+        assert abs(r.summary[key] - fine.summary[key]) < 0.01, key

@@ -273,7 +273,7 @@ def _semantic_errors(config: dict) -> list[str]:
             errors.append(f"{row['irregularity_error']} (case {row['case_id']}: {where})")
             continue
         try:
-            build_inputs(row)
+            _check_profile_range(*build_inputs(row), config.get("solver") or {})
         except ValueError as exc:
             if _field(exc).startswith("irregularity"):
                 errors.append(f"{exc} (case {row['case_id']}: {where})")
@@ -309,6 +309,23 @@ def _solver_errors(solver: dict) -> list[str]:
         return [text.replace("solver options:", "solver:", 1)
                 if text.startswith("solver options:") else f"solver.{text}"]
     return []
+
+
+def _check_profile_range(guideway, vehicle, solver: dict) -> None:
+    """A case's track profile covers every point its run reaches (what ``vsi.simulate``
+    checks before it runs), or a ``ValueError`` naming the range it needs."""
+    if getattr(guideway, "irregularity", None) is None:
+        return
+    from ..run.simulate import profile_range
+    from ..train import Train
+
+    train = vehicle if isinstance(vehicle, Train) else Train.of(vehicle)
+    h_min = min(guideway.spans) / int(solver.get("elements_per_span", 16))
+    try:
+        guideway.irregularity.check_range(*profile_range(
+            guideway, train, float(solver.get("approach_length", 0.0)), h_min))
+    except ValueError as exc:
+        raise ValueError(f"irregularity: {exc}") from None
 
 
 def _field(exc: Exception) -> str:

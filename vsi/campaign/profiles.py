@@ -102,7 +102,9 @@ def case_spec(entry, seed: int) -> str:
     return json.dumps(out, sort_keys=True)
 
 
-@functools.lru_cache(maxsize=1024)
+# a few profiles only: each holds its samples and spline (5 MB for the default 5 km period),
+# and a batch runs its cases seed after seed (1024 of them held 212 MB at 40 seeds)
+@functools.lru_cache(maxsize=4)
 def build(spec_json: str, guideway):
     """The ``vsi.Irregularity`` of a case's terms (``case_spec``), their sum; ``guideway``,
     the case's smooth ``vsi.Guideway``, for dipped joints; CSV paths relative to the folder

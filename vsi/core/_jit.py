@@ -92,9 +92,14 @@ class _CoreInTree(_CoreSources, caching.InTreeCacheLocator):
     pass
 
 
-# numba tries its locators in order: these two first, for this folder's files only
+class _CoreUserWide(_CoreSources, caching.UserWideCacheLocator):
+    pass  # a package folder that cannot be written (a system-wide install)
+
+
+# numba tries its locators in order: these first, for this folder's files only, each before
+# the one of numba's it stands for
 _LOCATORS = caching.CacheImpl._locator_classes
-for _cls in (_CoreInTree, _CoreUserProvided):
+for _cls in (_CoreUserWide, _CoreInTree, _CoreUserProvided):
     if not any(c.__name__ == _cls.__name__ for c in _LOCATORS):
         _LOCATORS.insert(0, _cls)
 

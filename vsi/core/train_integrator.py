@@ -471,9 +471,9 @@ def _accept(dt, dY, P, Y, q, vq, X, bp, bs, n_spans, Vb, eb, Fb, st, bh, r, led,
             st[k, S_Z] += dz
             st[k, S_VZ] = vz
         if not on:
-            if rides:  # on rigid ground, y2 = r(S_k): its work and velocity
+            if rides:  # on rigid ground, y2 = r(S_k): its work and velocity (as above)
                 dW += bp[k].F2 * dy2
-                st[k, S_VY2] = 2.0 * dy2 / dt - st[k, S_VY2]
+                st[k, S_VY2] = c_v * dy2 - st[k, S_VY2]
                 st[k, S_G2] = g2n
             continue
         dW += bp[k].F1 * dy1 + bp[k].F2 * dy2

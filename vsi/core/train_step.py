@@ -220,9 +220,11 @@ def train_newton(dt, Y, vY, q, LA, lo, mid, hi, bp, bs, Vb, eb, Fb, st, span_sta
 R_K, R_B, R_0, R_1, R_S1, R_SS1 = range(6)
 #: Newton's iterates move the blocks' contact points from the first by far less than a cell of
 #: the profile: there the profile at the blocks is its Taylor series to the curvature about the
-#: first iterate (:func:`ride_predict`), whose remainder, the third derivative times d^3 / 6, is
-#: below 1e-16 m at d = 1e-3 cells for any profile a table holds (cells of a 32nd of the
-#: shortest wave). An iterate that moves further fails the step, which is then halved.
+#: first iterate (:func:`ride_predict`). Its remainder, the cubic coefficient times d^3 in
+#: cell units, is at most about 1e-9 of a cell's cubic term at d = 1e-3 cells: 3e-16 m on an
+#: FRA class 5 profile, 1e-14 m on a 1 cm harmonic of 1 m (1e-12 of its amplitude). The
+#: energy identity does not depend on it (the same r1 is used everywhere). An iterate that
+#: moves further fails the step, which is then halved.
 TAYLOR = 1e-3
 
 
@@ -496,7 +498,7 @@ def _jacobian(dt, kY, m, o, act, bp, bs, Vb, eb, Fb, st, el_dofs, LA, lo, mid, h
         kM = k2 * bp[k].M
         sK, _, _, _ = suspension(bp, st, k, dt)
         J1Y, J2Y = slopes(Fb, k, 1, bp)
-        if ride:  # the profile's slope at the first iterate (_ride)
+        if ride:  # the profile's slope at the first iterate (ride_predict)
             J2Y += Fb[k, 4, R_S1]
         if o == 1:
             Jm[0, c2] = st[k, S_G2Y]

@@ -272,7 +272,7 @@ def _static_envelope(guideway: Guideway, train: Train, n_el: int) -> np.ndarray:
 
 
 def step_size(train: Train, prescribed: bool, v0: float, h_min: float, f_ax: float,
-              f_c: float, opts: SolverOptions) -> float:
+              f_c: float, opts: SolverOptions, profile_cell: float | None = None) -> float:
     """The default step (s) of a train.
 
     A train of massless moving forces under prescribed motion excites the structure only
@@ -289,14 +289,35 @@ def step_size(train: Train, prescribed: bool, v0: float, h_min: float, f_ax: flo
     ``docs/step_convergence.md``). A
     train with a block with an ``offset`` keeps the one-vehicle default: its contact forces
     (and on a chain its deck acceleration) are not within 1 % of an eighth of the step even
-    there, so nothing measured supports a coarser one.
+    there, so nothing measured supports a coarser one. On a track profile whose table has
+    cells of ``profile_cell`` (m; a 32nd of its shortest wave, :attr:`vsi.Irregularity.
+    resolution`), at least two steps a cell: 64 a shortest wave (:func:`profile_steps`).
     """
     if opts.dt:
         return opts.dt
     if prescribed and train.massless:
         return 1.0 / (FORCE_STEPS_PER_PERIOD * f_c)
     return min(time_step_cap(train, f_ax, f_c, opts),
-               h_min / (train_steps_per_element(train, opts) * v0))
+               h_min / (profile_steps(train_steps_per_element(train, opts), h_min,
+                                      profile_cell) * v0))
+
+
+#: Steps a cell of a profile's table, at least (two: 64 a shortest wave). Measured on a
+#: sprung magnet at 50 m/s over harmonics of 0.5, 1 and 3 m against runs at four and eight
+#: times the steps: on the 1 m wave (the shortest of the spectra's default band) the contact
+#: force's extremes within 0.3 to 0.4 % of the static load and the deck's and the sprung
+#: mass's acceleration within 0.1 % at 64 steps a wave, against up to 1.5 % at 26; on the
+#: 0.5 m wave (100 Hz, the contact force swinging by 4.4 static loads) 1.8 % of the static
+#: load at 64 a wave, against 8 % at 25 (the train default on 1.25 m elements).
+PROFILE_STEPS_PER_CELL = 2.0
+
+
+def profile_steps(n: float, h: float, profile_cell: float | None) -> float:
+    """Steps per element passage ``n``, raised where the track's profile needs more: at least
+    ``PROFILE_STEPS_PER_CELL`` steps a cell of its table (elements of ``h``, m)."""
+    if profile_cell is None:
+        return n
+    return max(n, PROFILE_STEPS_PER_CELL * h / profile_cell)
 
 
 def _no_offset(train: Train) -> bool:
@@ -336,10 +357,11 @@ def simulate_train(guideway: Guideway, train: Train, v0: float, motion: str,
     structure = guideway.structure
     deck = deck_rows(mesh)
     h_min = float(mesh.h.min())
-    dt = step_size(train, prescribed, v0, h_min, f_ax, float(deck.f_c.max()), opts)
     Y0 = -opts.approach_length if opts.approach_length > 0.0 else 0.0  # not -0.0
     travel = guideway.length + train.length + opts.approach_length
     profile = profile_table(guideway, train, Y0, h_min)
+    cell = None if profile is None or train.massless else profile[1]
+    dt = step_size(train, prescribed, v0, h_min, f_ax, float(deck.f_c.max()), opts, cell)
     t_max = opts.t_max or opts.time_limit_factor * travel / v0
     max_steps = step_limit(opts, t_max, dt, v0, f_ax,
                            f"the travel of {travel:.6g} m (spans and the train's positions)")
@@ -359,7 +381,7 @@ def simulate_train(guideway: Guideway, train: Train, v0: float, motion: str,
         # the cap and the resolution of the step of each span the train enters (step_size)
         dt_axial=time_step_cap(train, f_ax, float(deck.f_c.max()), opts),
         steps_per_element=0.0 if (opts.dt or (prescribed and train.massless))
-        else train_steps_per_element(train, opts),
+        else profile_steps(train_steps_per_element(train, opts), h_min, cell),
         n_el=n_el, Y0=Y0, profile=profile)
     a0, a1 = rayleigh
     chain = guideway.layout == "simply_supported" and guideway.n_spans > 1
@@ -419,10 +441,18 @@ def profile_table(guideway: Guideway, train: Train, Y0: float, h_min: float):
     irr = guideway.irregularity
     if irr is None:
         return None
-    s_min, s_max = Y0 - train.length - h_min, guideway.length + train.length + h_min
+    s_min, s_max = profile_range(guideway, train, -Y0, h_min)
     irr.check_range(s_min, s_max)
     s0, ds, coef = irr.kernel_table(s_min, s_max)
     return float(s0), float(ds), np.ascontiguousarray(coef, dtype=np.float64)
+
+
+def profile_range(guideway: Guideway, train: Train, approach_length: float,
+                  h_min: float) -> tuple[float, float]:
+    """The track coordinates (m) a run's contact points reach, an element ``h_min`` more
+    either side: from the last block at the start to the first as the last departs."""
+    return (-approach_length - train.length - h_min,
+            guideway.length + train.length + h_min)
 
 
 def profile_summary(guideway: Guideway, approach_length: float) -> dict:
