@@ -10,7 +10,7 @@
 # three decay times of the body bounce at 200 km/h); and, at each speed, one case on the
 # smooth track (smooth_reference), the case the EN 1991-2 verdict judges.
 # Speeds 200, 300, 400 km/h and HSLM-A1's first resonance speed f1 D = 259.2 km/h:
-# 4 speeds x (20 seeds + 1 smooth) = 84 cases, about 33 s end to end on 2 cores.
+# 4 speeds x (20 seeds + 1 smooth) = 84 cases, about 50 s end to end on 2 cores.
 #   bash scripts/campaign.sh --configfile config/irregularity.yaml   -> results/irregularity/
 campaign: irregularity
 motion: free
