@@ -25,7 +25,9 @@ def test_a_free_block_on_the_rigid_approach_keeps_the_energy_of_its_closed_form(
     # y1 = Y, y2 = r(Y): E = 1/2 M (1 + r'^2) Ydot^2 - F2 r is conserved, so the speed at Y
     # is sqrt(2 (E0 + F2 r(Y)) / (M (1 + r'(Y)^2))): the block slows down climbing a crest
     A, lam, M, v0, La = 0.01, 10.0, 5000.0, 20.0, 100.0
-    p = Irregularity.harmonic(A, lam)
+    # a phase that puts a slope under the block at the start: its vertical velocity there,
+    # r'(-La) v0, is part of the entry state (a start at rest vertically breaks the closed form)
+    p = Irregularity.harmonic(A, lam, phase=np.pi / 3)
     F2 = -M * G
     r = vsi.simulate(_deck(profile=p), Vehicle(model="magnet_c", mass=M, force_y=F2), v0,
                      approach_length=La, t_max=3.0)  # 60 m: on the approach throughout
@@ -192,3 +194,16 @@ def test_the_default_step_resolves_the_shortest_wave_of_the_profile():
     fine = vsi.simulate(g, train, v, dt=r.summary["dt"] / 4)
     for key in ("min_contact_force_ratio", "max_contact_force_ratio"):
         assert abs(r.summary[key] - fine.summary[key]) < 0.01, key
+
+
+def test_the_profiles_taylor_series_keeps_the_curvature():
+    # Newton's later iterates carry the profile from its first by r + r' d + r'' d^2 / 2
+    # (train_step.ride_at); the curvature's term is far below what any run can show (the
+    # iterates move by 1e-7 of a cell), so it is held here to the series itself
+    from vsi.core.train_step import R_1, R_S1, R_SS1, ride_at
+
+    Fb = np.zeros((1, 5, 6))
+    Fb[0, 4, R_1], Fb[0, 4, R_S1], Fb[0, 4, R_SS1] = 0.3, 0.2, 4.0
+    r, rs = ride_at(Fb, 0, 0.01)
+    assert r == pytest.approx(0.3 + 0.2 * 0.01 + 0.5 * 4.0 * 0.01**2, rel=1e-14)
+    assert rs == pytest.approx(0.2 + 4.0 * 0.01, rel=1e-14)
