@@ -15,21 +15,22 @@ so its discrete derivative in ``Y`` gains the secant of ``r`` over the step, and
 slope ``r'``; nothing else changes.
 """
 
-import numpy as np
 
 from ._jit import hold, jit
 
 
 @jit
-def profile_at(s, prof, s0, ds):
-    """``(r, r')`` at ``s`` (m; m, 1) of the table ``prof`` (``(n_cells, 4)``) on cells of
-    ``ds`` from ``s0`` (module docstring). A leaf with one exit."""
-    x = (s - s0) / ds
-    i = int(np.floor(x))
-    i = min(max(i, 0), prof.shape[0] - 1)
+def profile_at(s, prof, s0, inv_ds):
+    """``(r, r', r'')`` at ``s`` (m; m, 1, 1/m) of the table ``prof`` (``(n_cells, 4)``) on
+    cells of ``1 / inv_ds`` from ``s0`` (module docstring): the kernel's one look-up. It
+    multiplies by ``1 / ds`` rather than divide and takes the cell by truncation, the floor
+    wherever the cell is not clamped to the first. A leaf with one exit."""
+    x = (s - s0) * inv_ds
+    i = min(max(int(x), 0), prof.shape[0] - 1)
     x -= i
     c1, c2, c3 = prof[i, 1], prof[i, 2], prof[i, 3]
     r = prof[i, 0] + x * (c1 + x * (c2 + x * c3))
-    rs = (c1 + x * (2.0 * c2 + 3.0 * x * c3)) / ds
+    rs = (c1 + x * (2.0 * c2 + 3.0 * x * c3)) * inv_ds
+    rss = (2.0 * c2 + 6.0 * x * c3) * inv_ds * inv_ds
     hold(prof)
-    return r, rs
+    return r, rs, rss

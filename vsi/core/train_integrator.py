@@ -303,7 +303,7 @@ def _blocks_at_entry(bp, v0, geo, rng, tot, blk, prof, run):
         st[k, S_L2] = -(bp[k].F2 + bp[k].F_s)
         st[k, S_LOST] = np.nan
         if run.profiled and has_inertia(bp, k):
-            r, rs = profile_at(Y0 - bp[k].pos, prof, run.prof_s0, run.prof_ds)
+            r, rs, _ = profile_at(Y0 - bp[k].pos, prof, run.prof_s0, 1.0 / run.prof_ds)
             st[k, S_G2] = st[k, S_Z] = st[k, S_R] = r
             st[k, S_RS] = rs
             st[k, S_VY2] = rs * v0

@@ -49,6 +49,7 @@ from .banded import U, band_matvec, band_solve, band_solve_split
 from .blocks import (block_fields, contact_functions, contact_rows, end_fields_dots,
                      has_inertia, locate_block, scatter, scatter_step, slopes)
 from .dense import lu_factor, lu_solve
+from .profile import profile_at
 from .window import G_HI, G_LO
 from .layout import (S_G1, S_G1Y, S_G2, S_G2Y, S_L1, S_L2, S_R, S_RS, S_VY1, S_VY2,
                      S_VZ, S_Z, T_F1OFF, T_IY, T_RDY0, T_RKY, T_RP,
@@ -244,10 +245,9 @@ def ride_predict(Y, dY, dt, bp, st, Fb, prof, s0, inv_ds, k_lo, k_hi):
     Called by the time loop before :func:`train_newton`, which carries the profile to its
     later iterates by that series (a table look-up costs 5 to 7 ns a block, and most of a
     long train is off a short guideway: the sum is then one polynomial, whatever the train's
-    length). It multiplies by ``1 / ds`` rather than divide, and takes the cell by truncation
-    (the floor wherever the cell is not clamped to the first). A leaf with one exit."""
+    length). The look-up is :func:`vsi.core.profile.profile_at`. A leaf with one exit."""
     k2 = 2.0 / dt**2
-    Y1, last = Y + dY, prof.shape[0] - 1
+    Y1 = Y + dY
     inv_dY = 1.0 / dY if dY != 0.0 else 0.0
     kY = P0 = P1 = P2 = P3 = P4 = 0.0
     for k in range(bp.shape[0]):
@@ -260,15 +260,9 @@ def ride_predict(Y, dY, dt, bp, st, Fb, prof, s0, inv_ds, k_lo, k_hi):
             kM = k2 * M
             K = kM + sK
             B = K * st[k, S_G2] + kM * dt * st[k, S_VY2] + bp[k].F2 + s_0
-            x = (Y1 - bp[k].pos - s0) * inv_ds
-            i = min(max(int(x), 0), last)
-            x -= i
-            c1, c2, c3 = prof[i, 1], prof[i, 2], prof[i, 3]
-            r1 = prof[i, 0] + x * (c1 + x * (c2 + x * c3))
-            rs1 = (c1 + x * (2.0 * c2 + 3.0 * x * c3)) * inv_ds
+            r1, rs1, w = profile_at(Y1 - bp[k].pos, prof, s0, inv_ds)
             Fb[k, 4, R_1] = r1
             Fb[k, 4, R_S1] = rs1
-            w = (2.0 * c2 + 6.0 * x * c3) * inv_ds * inv_ds
             Fb[k, 4, R_SS1] = w
             if not k_lo <= k < k_hi:
                 a = r1 - st[k, S_R]
